@@ -1,0 +1,9 @@
+# ldem_core: the LDEM library. No network code; protobuf only in model/ and io/.
+file(GLOB_RECURSE LDEM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(ldem_core STATIC ${LDEM_CORE_SOURCES})
+target_include_directories(ldem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(ldem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(ldem_core PUBLIC LDEM_VERSION="${PROJECT_VERSION}" ${HDF5_DEFINITIONS})
+target_link_libraries(ldem_core
+  PUBLIC ldem_proto OpenMP::OpenMP_CXX Eigen3::Eigen spdlog::spdlog
+  PRIVATE ${HDF5_C_LIBRARIES})

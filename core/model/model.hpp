@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: Apache-2.0
+// The validated model: plain C++ structs in SI units. Nothing after
+// validate() sees a protobuf message (STYLE 2.1).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "model/time_function.hpp"
+
+namespace ldem {
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+  double operator[](int axis) const { return axis == 0 ? x : (axis == 1 ? y : z); }
+};
+
+struct Box {
+  Vec3 min, max;
+  bool contains(const Vec3& p, double tolerance = 0) const {
+    return p.x >= min.x - tolerance && p.x <= max.x + tolerance && p.y >= min.y - tolerance &&
+           p.y <= max.y + tolerance && p.z >= min.z - tolerance && p.z <= max.z + tolerance;
+  }
+};
+
+enum class Axis : std::uint8_t { X = 0, Y = 1, Z = 2 };
+enum class Face : std::uint8_t { XMin = 0, XMax, YMin, YMax, ZMin, ZMax };
+enum class BoundaryKind : std::uint8_t { Free, Fixed, Symmetry, Absorbing };
+enum class Geometry : std::uint8_t { Nonlinear, Linearised };
+
+inline int face_axis(Face face) { return static_cast<int>(face) / 2; }
+inline bool face_is_max(Face face) { return static_cast<int>(face) % 2 == 1; }
+const char* face_name(Face face);
+
+struct DomainModel {
+  Vec3 origin;
+  std::uint32_t nx = 0, ny = 0, nz = 0;  // cells per axis
+  double cell_size = 0;                   // m
+  Vec3 extent() const { return {nx * cell_size, ny * cell_size, nz * cell_size}; }
+  Box box() const {
+    const Vec3 e = extent();
+    return {origin, {origin.x + e.x, origin.y + e.y, origin.z + e.z}};
+  }
+};
+
+struct MaterialModel {
+  std::string name;
+  double young_modulus = 0;  // Pa
+  double poisson_ratio = 0;
+  double density = 0;        // kg/m^3
+  double damping_ratio = 0;  // true ratio at f_p (after the convention is applied)
+
+  double p_wave_speed() const;        // m/s, Eq. 14
+  double s_wave_speed() const;        // m/s, Eq. 15
+  double rayleigh_wave_speed() const; // m/s, exact root of the Rayleigh equation
+};
+
+struct PrescribedDisplacementTarget {
+  Vec3 point;
+  Axis axis = Axis::Z;
+  std::optional<double> release_time;  // s; none: never released
+};
+struct PointForceTarget {
+  Vec3 point;
+  Axis axis = Axis::Z;
+};
+struct PressureTarget {
+  Face face = Face::ZMax;
+  Box rectangle;
+};
+
+struct ExcitationModel {
+  std::string name;
+  double amplitude = 0;  // m, N or Pa by target
+  TimeFunction time_function;
+  std::variant<PrescribedDisplacementTarget, PointForceTarget, PressureTarget> target;
+};
+
+struct ConstraintModel {
+  bool all_nodes = false;
+  Box box;  // used when !all_nodes
+  std::array<bool, 3> fixed{};
+};
+
+struct PointProbeModel {
+  std::string name;
+  Vec3 point;
+};
+
+struct LineProbeModel {
+  std::string name;
+  Vec3 start, end;
+  std::uint32_t count = 2;
+};
+
+struct OutputsModel {
+  double energy_interval = 0;  // s, > 0 after validation
+  double probe_interval = 0;   // s; 0: every step
+  std::vector<PointProbeModel> probes;
+  std::vector<LineProbeModel> lines;
+  std::vector<double> snapshot_times;  // s, sorted
+};
+
+/// What validation derived and warned about, for the user to see.
+struct ModelReport {
+  std::uint64_t cells = 0, nodes = 0, bars = 0;
+  std::uint64_t memory_estimate_bytes = 0;
+  double dt = 0;            // s: the step the run will use
+  double dt_limit = 0;      // s: 2 / omega_max of the assembled lattice
+  std::uint64_t steps = 0;  // ceil(end_time / dt)
+  double lambda_min = 0;    // m: slowest Rayleigh speed / highest frequency of the excitations
+  double cells_per_wavelength = 0;
+  double highest_frequency = 0;  // Hz: of the excitations' time functions (0 if none has one)
+  std::vector<std::string> warnings;
+};
+
+struct Model {
+  std::string name;
+  std::string description;
+  DomainModel domain;
+  std::vector<MaterialModel> materials;
+  /// Per cell (x fastest, then y, then z): index into `materials`.
+  std::vector<std::uint16_t> cell_material;
+  std::uint16_t ground_material = 0;  // index into `materials`
+  std::array<BoundaryKind, 6> faces{};  // indexed by Face
+  double reference_frequency = 0;       // Hz: f_p
+  std::vector<ExcitationModel> excitations;
+  std::vector<ConstraintModel> constraints;
+  double end_time = 0;  // s
+  std::optional<double> fixed_dt;
+  double safety_factor = 0.9;
+  Geometry geometry = Geometry::Nonlinear;
+  OutputsModel outputs;
+  /// The scenario as given, canonical protobuf text format, for the result file.
+  std::string scenario_text;
+  ModelReport report;
+
+  BoundaryKind boundary(Face face) const { return faces[static_cast<int>(face)]; }
+  std::size_t cell_index(std::uint32_t i, std::uint32_t j, std::uint32_t k) const {
+    return i + static_cast<std::size_t>(domain.nx) * (j + static_cast<std::size_t>(domain.ny) * k);
+  }
+};
+
+}  // namespace ldem

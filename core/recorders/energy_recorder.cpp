@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "recorders/energy_recorder.hpp"
+
+#include <cmath>
+
+namespace ldem {
+
+Status EnergyRecorder::after_step(const Simulation& sim, bool last_step) {
+  const std::uint64_t n = sim.step_index();
+  if ((n + 1) % every_ != 0 && !last_step) return {};
+  const EnergyLedger& l = sim.ledger();
+  const double kinetic = sim.kinetic_energy();
+  const double elastic = sim.mixed_elastic_energy();
+  const double residual = l.external_work - (kinetic + elastic + l.damping + l.absorbed);
+  series_.time.push_back((double(n) + 0.5) * sim.dt());
+  series_.kinetic.push_back(kinetic);
+  series_.elastic.push_back(elastic);
+  series_.damping.push_back(l.damping);
+  series_.absorbed.push_back(l.absorbed);
+  series_.external_work.push_back(l.external_work);
+  series_.residual.push_back(residual);
+  max_abs_residual_ = std::max(max_abs_residual_, std::abs(residual));
+  max_work_ = std::max(max_work_, std::abs(l.external_work));
+  if (on_sample_) on_sample_(series_, series_.size() - 1);
+  if (!std::isfinite(kinetic) || !std::isfinite(elastic)) {
+    return {StatusCode::kFailedPrecondition,
+            "unstable: the energy became non-finite at t = " + std::to_string(sim.time()) + " s",
+            "NUMERICAL_INSTABILITY"};
+  }
+  // Energy far above all the work ever put in can only come from instability.
+  if (n > 10 && kinetic + elastic > 1e3 * max_work_ + 1e-300 && max_work_ > 0) {
+    return {StatusCode::kFailedPrecondition,
+            "unstable: the energy grew to " + std::to_string(kinetic + elastic) +
+                " J, 1000 times the external work, at t = " + std::to_string(sim.time()) + " s",
+            "NUMERICAL_INSTABILITY"};
+  }
+  return {};
+}
+
+double EnergyRecorder::max_relative_residual() const {
+  return max_work_ > 0 ? max_abs_residual_ / max_work_ : 0.0;
+}
+
+}  // namespace ldem

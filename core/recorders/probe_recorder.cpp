@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "recorders/probe_recorder.hpp"
+
+namespace ldem {
+namespace {
+
+RecordedNode record_node(const Lattice& lattice, const Vec3& point) {
+  const NodeRef node = lattice.nearest_node(point);
+  return {node, lattice.position(node), point};
+}
+
+}  // namespace
+
+ProbeRecorder::ProbeRecorder(const Model& model, const Lattice& lattice, double dt)
+    : every_(steps_per_interval(model.outputs.probe_interval, dt)) {
+  for (const PointProbeModel& p : model.outputs.probes) {
+    ProbeRecord r;
+    r.name = p.name;
+    r.node = record_node(lattice, p.point);
+    watched_.push_back({r.node.node.kind, lattice.grid.slot(r.node.node), {}});
+    probes_.push_back(std::move(r));
+  }
+  for (const LineProbeModel& line : model.outputs.lines) {
+    LineRecord r;
+    r.name = line.name;
+    for (std::uint32_t p = 0; p < line.count; ++p) {
+      const double w = double(p) / double(line.count - 1);
+      const Vec3 point{line.start.x + w * (line.end.x - line.start.x),
+                       line.start.y + w * (line.end.y - line.start.y),
+                       line.start.z + w * (line.end.z - line.start.z)};
+      r.nodes.push_back(record_node(lattice, point));
+      watched_.push_back({r.nodes.back().node.kind, lattice.grid.slot(r.nodes.back().node), {}});
+    }
+    lines_.push_back(std::move(r));
+  }
+}
+
+void ProbeRecorder::before_step(const Simulation& sim) {
+  if (!samples(sim.step_index())) return;
+  for (Watched& w : watched_) {
+    const NodeState& s = sim.state().nodes(w.kind);
+    w.v_old = {s.v[0][w.slot], s.v[1][w.slot], s.v[2][w.slot]};
+  }
+}
+
+Status ProbeRecorder::after_step(const Simulation& sim, bool /*last_step*/) {
+  if (!samples(sim.step_index())) return {};
+  const double t = sim.time();
+  std::size_t w = 0;
+  auto sample = [&](std::vector<std::array<double, 3>>& u, std::vector<std::array<double, 3>>& v) {
+    const Watched& node = watched_[w++];
+    const NodeState& s = sim.state().nodes(node.kind);
+    u.push_back({s.u[0][node.slot], s.u[1][node.slot], s.u[2][node.slot]});
+    v.push_back({0.5 * (node.v_old[0] + s.v[0][node.slot]), 0.5 * (node.v_old[1] + s.v[1][node.slot]),
+                 0.5 * (node.v_old[2] + s.v[2][node.slot])});
+  };
+  for (ProbeRecord& p : probes_) {
+    p.time.push_back(t);
+    sample(p.displacement, p.velocity);
+  }
+  for (LineRecord& line : lines_) {
+    line.time.push_back(t);
+    for (std::size_t p = 0; p < line.nodes.size(); ++p) sample(line.displacement, line.velocity);
+  }
+  return {};
+}
+
+}  // namespace ldem

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: Apache-2.0
+// What the recorders hold in memory until the result file is written.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lattice/lattice_grid.hpp"
+#include "model/model.hpp"
+
+namespace ldem {
+
+/// The energy balance (J) sampled at half steps t_{n+1/2}: kinetic from
+/// v^{n+1/2}, elastic in the mixed form of u^n and u^{n+1}; the integrals
+/// (damping, absorbed, external work) summed over the steps so far.
+/// residual = external_work - (kinetic + elastic + damping + absorbed).
+struct EnergySeries {
+  std::vector<double> time, kinetic, elastic, damping, absorbed, external_work, residual;
+  std::size_t size() const { return time.size(); }
+};
+
+/// One recorded node: which node, and where it really is.
+struct RecordedNode {
+  NodeRef node;
+  Vec3 position;   // m: the node's position in the undeformed lattice
+  Vec3 requested;  // m: the point the scenario asked for
+};
+
+/// Histories at one node: displacement u^n and velocity (v^{n-1/2} + v^{n+1/2}) / 2
+/// at t_n, one row per sample.
+struct ProbeRecord {
+  std::string name;
+  RecordedNode node;
+  std::vector<double> time;
+  std::vector<std::array<double, 3>> displacement, velocity;
+};
+
+/// Histories along a line: `nodes.size()` points, per sample all points;
+/// displacement[s * nodes.size() + p] is point p at sample s.
+struct LineRecord {
+  std::string name;
+  std::vector<RecordedNode> nodes;
+  std::vector<double> time;
+  std::vector<std::array<double, 3>> displacement, velocity;
+};
+
+/// A full-field snapshot at t_n. Grids are x fastest, then y, then z, as
+/// (nz+1, ny+1, nx+1, 3) for corners and (nz, ny, nx, 3) for centres.
+struct Snapshot {
+  double time = 0;
+  std::uint64_t step = 0;
+  std::vector<double> corner_displacement, corner_velocity;
+  std::vector<double> centre_displacement, centre_velocity;
+};
+
+/// Facts about the run for the result file's attributes.
+struct RunInfo {
+  double dt = 0;           // s
+  double dt_limit = 0;     // s
+  std::uint64_t steps = 0;
+  double end_time = 0;     // s: simulated time reached
+  double wall_seconds = 0;
+  int threads = 1;
+  double bar_updates_per_second = 0;
+  double max_relative_residual = 0;  // max |residual| / max(external work so far)
+  std::string geometry;  // "nonlinear" or "linearised"
+};
+
+struct RunRecords {
+  EnergySeries energy;
+  std::vector<ProbeRecord> probes;
+  std::vector<LineRecord> lines;
+};
+
+}  // namespace ldem

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "run/run.hpp"
+
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <memory>
+
+#include "io/result_writer.hpp"
+#include "recorders/energy_recorder.hpp"
+#include "recorders/probe_recorder.hpp"
+#include "recorders/snapshot_recorder.hpp"
+#include "solver/simulation.hpp"
+
+namespace ldem {
+
+Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::stop_token stop) {
+  using Clock = std::chrono::steady_clock;
+  const Model& model = *request.model;
+  const auto start = Clock::now();
+  auto logger = spdlog::get("ldem.core");
+  if (!logger) logger = spdlog::default_logger();
+  for (const std::string& w : model.report.warnings) observer.on_warning(w);
+
+  auto created = Simulation::create(model, {request.threads});
+  if (!created.ok()) return created.status();
+  Simulation& sim = *created.value();
+  const std::uint64_t steps = model.report.steps;
+
+  std::unique_ptr<ResultWriter> writer;
+  if (!request.output.empty()) {
+    auto w = ResultWriter::create(request.output, model, sim.lattice());
+    if (!w.ok()) return w.status();
+    writer = std::move(w).value();
+  }
+
+  EnergyRecorder energy(model.outputs.energy_interval, sim.dt(),
+                        [&observer](const EnergySeries& s, std::size_t i) {
+                          observer.on_energy({s.time[i], s.kinetic[i], s.elastic[i], s.damping[i],
+                                              s.absorbed[i], s.external_work[i], s.residual[i]});
+                        });
+  ProbeRecorder probes(model, sim.lattice(), sim.dt());
+  SnapshotRecorder snapshots(model.outputs.snapshot_times, sim.dt(), steps,
+                             [&writer](const Snapshot& s) {
+                               return writer ? writer->write_snapshot(s) : Status{};
+                             });
+  Recorder* recorders[] = {&energy, &probes, &snapshots};
+
+  logger->info("run {}: {} nodes, {} bars, dt = {:.4g} s, {} steps, {} threads", model.name,
+               model.report.nodes, model.report.bars, sim.dt(), steps, omp_get_max_threads());
+  const auto loop_start = Clock::now();
+  auto last_progress = loop_start;
+  for (std::uint64_t n = 0; n < steps; ++n) {
+    if (stop.stop_requested()) {
+      return Status(StatusCode::kCancelled, "run cancelled at step " + std::to_string(n));
+    }
+    for (Recorder* r : recorders) r->before_step(sim);
+    sim.compute_step();
+    for (Recorder* r : recorders) {
+      Status s = r->after_step(sim, n + 1 == steps);
+      if (!s.ok()) return s;
+    }
+    sim.commit_step();
+    const auto now = Clock::now();
+    if (n + 1 == steps ||
+        std::chrono::duration<double>(now - last_progress).count() >= request.progress_interval_seconds) {
+      last_progress = now;
+      const double wall = std::chrono::duration<double>(now - loop_start).count();
+      Progress p;
+      p.step = n + 1;
+      p.total_steps = steps;
+      p.time = sim.time();
+      p.end_time = model.end_time;
+      p.fraction = double(n + 1) / double(steps);
+      p.steps_per_second = wall > 0 ? double(n + 1) / wall : 0;
+      p.bar_updates_per_second = p.steps_per_second * double(model.report.bars);
+      p.eta_seconds = p.steps_per_second > 0 ? double(steps - n - 1) / p.steps_per_second : 0;
+      observer.on_progress(p);
+    }
+  }
+  const double loop_seconds = std::chrono::duration<double>(Clock::now() - loop_start).count();
+
+  RunOutcome out;
+  out.info.dt = sim.dt();
+  out.info.dt_limit = model.report.dt_limit;
+  out.info.steps = steps;
+  out.info.end_time = sim.time();
+  out.info.threads = omp_get_max_threads();
+  out.info.bar_updates_per_second =
+      loop_seconds > 0 ? double(steps) * double(model.report.bars) / loop_seconds : 0;
+  out.info.max_relative_residual = energy.max_relative_residual();
+  out.info.geometry = model.geometry == Geometry::Nonlinear ? "nonlinear" : "linearised";
+  out.records.energy = energy.take();
+  out.records.probes = probes.take_probes();
+  out.records.lines = probes.take_lines();
+  out.info.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (writer) {
+    Status s = writer->finish(out.info, out.records);
+    if (!s.ok()) return s;
+    out.result_path = request.output;
+  }
+  logger->info("run {}: done in {:.2f} s ({:.3g} bar updates/s), max energy residual {:.2e}",
+               model.name, out.info.wall_seconds, out.info.bar_updates_per_second,
+               out.info.max_relative_residual);
+  return out;
+}
+
+}  // namespace ldem

@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: Apache-2.0
+// The one entry point every front end drives (the CLI's local run, the
+// daemon's workers): a validated model in; progress, energies and a result
+// file out; cancellable between steps.
+#pragma once
+
+#include <filesystem>
+#include <stop_token>
+#include <string_view>
+
+#include "common/status.hpp"
+#include "model/model.hpp"
+#include "recorders/records.hpp"
+
+namespace ldem {
+
+struct Progress {
+  std::uint64_t step = 0, total_steps = 0;
+  double time = 0, end_time = 0;  // s, simulated
+  double fraction = 0;            // 0..1
+  double steps_per_second = 0;
+  double bar_updates_per_second = 0;
+  double eta_seconds = 0;         // wall-clock estimate to the end
+};
+
+struct EnergySample {
+  double time = 0;  // s
+  double kinetic = 0, elastic = 0, damping = 0, absorbed = 0, external_work = 0, residual = 0;  // J
+};
+
+/// Callbacks on the run thread, between steps, at most once per energy
+/// sample or progress interval. They must not block.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void on_progress(const Progress& progress) { (void)progress; }
+  virtual void on_energy(const EnergySample& sample) { (void)sample; }
+  virtual void on_warning(std::string_view warning) { (void)warning; }
+};
+
+struct RunRequest {
+  const Model* model = nullptr;      // lent; from validate()
+  std::filesystem::path output;      // the result file; empty: keep results in memory only
+  int threads = 0;                   // 0: OpenMP's default
+  double progress_interval_seconds = 0.5;
+};
+
+struct RunOutcome {
+  RunInfo info;
+  RunRecords records;                // what the result file holds, for callers in-process
+  std::filesystem::path result_path; // empty when no file was asked for
+};
+
+/// Runs the model to its end time. The result file appears only complete;
+/// on error or cancellation (kCancelled) nothing is left at `output`.
+Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::stop_token stop = {});
+
+}  // namespace ldem

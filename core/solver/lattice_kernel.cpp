@@ -1,0 +1,406 @@
+// SPDX-License-Identifier: Apache-2.0
+// Row-by-row gather. For one row of nodes (fixed j, k), each of the 14 bar
+// families adds its bar ends to a row force buffer in one branch-free,
+// vectorised pass; ghost slots and a shared zero row stand in for bars and
+// nodes beyond the box (their stiffness is zero). A bar's force on its two
+// ends is computed from exactly negated operands, so Newton's third law holds
+// to the bit.
+#include "solver/lattice_kernel.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <vector>
+
+namespace ldem {
+namespace {
+
+struct Row {
+  const double* x;
+  const double* y;
+  const double* z;
+};
+
+// A bar end seen from node A: the bar vector X = (SX, SY, SZ) * h points
+// from A to B. Nonlinear: the axial force k (l - L0) along the current bar,
+// with l^2 - L0^2 = 2 X.du + du.du so that small strains keep their digits.
+template <bool kNonlinear, int SX, int SY, int SZ>
+inline void add_bar_ends(std::size_t n, double h, double l0, double k_reference,
+                         const float* __restrict k, Row a, Row b, double* __restrict fx,
+                         double* __restrict fy, double* __restrict fz) {
+  const double x0 = SX * h, x1 = SY * h, x2 = SZ * h;
+  const double inv_l0_sq = 1.0 / (l0 * l0);
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dux = b.x[i] - a.x[i];
+    const double duy = b.y[i] - a.y[i];
+    const double duz = b.z[i] - a.z[i];
+    const double kb = k_reference * static_cast<double>(k[i]);
+    if constexpr (kNonlinear) {
+      const double dx = x0 + dux, dy = x1 + duy, dz = x2 + duz;
+      const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double stretch =
+          2.0 * (x0 * dux + x1 * duy + x2 * duz) + (dux * dux + duy * duy + duz * duz);
+      const double s = kb * stretch / ((l + l0) * l);
+      fx[i] += s * dx;
+      fy[i] += s * dy;
+      fz[i] += s * dz;
+    } else {
+      const double s = kb * (x0 * dux + x1 * duy + x2 * duz) * inv_l0_sq;
+      fx[i] += s * x0;
+      fy[i] += s * x1;
+      fz[i] += s * x2;
+    }
+  }
+}
+
+// The elongation e = l - L0 of a bar, for the energy.
+template <bool kNonlinear>
+inline double elongation(double x0, double x1, double x2, double l0, double dux, double duy,
+                         double duz) {
+  if constexpr (kNonlinear) {
+    const double dx = x0 + dux, dy = x1 + duy, dz = x2 + duz;
+    const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
+    return (2.0 * (x0 * dux + x1 * duy + x2 * duz) + (dux * dux + duy * duy + duz * duz)) /
+           (l + l0);
+  } else {
+    return (x0 * dux + x1 * duy + x2 * duz) / l0;
+  }
+}
+
+// Views of the displacement rows with zero rows for neighbours beyond the box.
+class RowAccess {
+ public:
+  RowAccess(const Lattice& lattice, const std::array<AlignedVector<double>, 3>& corner_u,
+            const std::array<AlignedVector<double>, 3>& centre_u, const double* zeros)
+      : lat_(lattice), g_(lattice.grid), cu_(corner_u), zu_(centre_u), zeros_(zeros) {}
+
+  // Row pointers point at slot 0 (the ghost before node 0).
+  Row corner(long j, long k) const {
+    if (j < 0 || k < 0 || j > long(g_.ny) || k > long(g_.nz)) return {zeros_, zeros_, zeros_};
+    const std::size_t o = g_.corner_row(j, k) * g_.row_stride;
+    return {cu_[0].data() + o, cu_[1].data() + o, cu_[2].data() + o};
+  }
+  Row centre(long j, long k) const {
+    if (j < 0 || k < 0 || j >= long(g_.ny) || k >= long(g_.nz)) return {zeros_, zeros_, zeros_};
+    const std::size_t o = g_.centre_row(j, k) * g_.row_stride;
+    return {zu_[0].data() + o, zu_[1].data() + o, zu_[2].data() + o};
+  }
+  const float* corner_stiffness(int family, long j, long k) const {
+    if (j < 0 || k < 0 || j > long(g_.ny) || k > long(g_.nz)) return zero_floats();
+    return lat_.stiffness[family].data() + g_.corner_row(j, k) * g_.row_stride;
+  }
+  const float* centre_stiffness(int family, long j, long k) const {
+    if (j < 0 || k < 0 || j >= long(g_.ny) || k >= long(g_.nz)) return zero_floats();
+    return lat_.stiffness[family].data() + g_.centre_row(j, k) * g_.row_stride;
+  }
+
+ private:
+  const float* zero_floats() const { return reinterpret_cast<const float*>(zeros_); }
+  const Lattice& lat_;
+  const LatticeGrid& g_;
+  const std::array<AlignedVector<double>, 3>& cu_;
+  const std::array<AlignedVector<double>, 3>& zu_;
+  const double* zeros_;
+};
+
+Row shift(Row r, long offset) { return {r.x + offset, r.y + offset, r.z + offset}; }
+
+// Adds diagonal bar ends, unrolled over the 8 directions at compile time.
+template <bool kNL, int D>
+inline void add_corner_diagonal(const Lattice& lat, const RowAccess& rows, long j, long k,
+                                std::size_t n, Row self, double* fx, double* fy, double* fz) {
+  constexpr int ox = D & 1, oy = (D >> 1) & 1, oz = (D >> 2) & 1;
+  const double h = 0.5 * lat.cell_size;
+  const double l0 = std::sqrt(3.0) * h;
+  // Corner (i,j,k) is end `D` of the diagonal starting at centre (i-ox, j-oy, k-oz);
+  // from the corner, the bar points to the centre: (1 - 2 o) h per axis.
+  const float* kd = rows.centre_stiffness(kDiagonal0 + D, j - oy, k - oz) + 1 - ox;
+  const Row b = shift(rows.centre(j - oy, k - oz), 1 - ox);
+  add_bar_ends<kNL, 1 - 2 * ox, 1 - 2 * oy, 1 - 2 * oz>(
+      n, h, l0, lat.reference_stiffness[kDiagonal0 + D], kd, self, b, fx, fy, fz);
+}
+
+template <bool kNL, int D>
+inline void add_centre_diagonal(const Lattice& lat, const RowAccess& rows, long j, long k,
+                                std::size_t n, Row self, double* fx, double* fy, double* fz) {
+  constexpr int ox = D & 1, oy = (D >> 1) & 1, oz = (D >> 2) & 1;
+  const double h = 0.5 * lat.cell_size;
+  const double l0 = std::sqrt(3.0) * h;
+  const float* kd = rows.centre_stiffness(kDiagonal0 + D, j, k) + 1;
+  const Row b = shift(rows.corner(j + oy, k + oz), 1 + ox);
+  add_bar_ends<kNL, 2 * ox - 1, 2 * oy - 1, 2 * oz - 1>(
+      n, h, l0, lat.reference_stiffness[kDiagonal0 + D], kd, self, b, fx, fy, fz);
+}
+
+template <bool kNL, int... D>
+inline void add_corner_diagonals(std::integer_sequence<int, D...>, const Lattice& lat,
+                                 const RowAccess& rows, long j, long k, std::size_t n, Row self,
+                                 double* fx, double* fy, double* fz) {
+  (add_corner_diagonal<kNL, D>(lat, rows, j, k, n, self, fx, fy, fz), ...);
+}
+template <bool kNL, int... D>
+inline void add_centre_diagonals(std::integer_sequence<int, D...>, const Lattice& lat,
+                                 const RowAccess& rows, long j, long k, std::size_t n, Row self,
+                                 double* fx, double* fy, double* fz) {
+  (add_centre_diagonal<kNL, D>(lat, rows, j, k, n, self, fx, fy, fz), ...);
+}
+
+// Forces on the nx + 1 corner nodes of row (j, k), into f[0..nx].
+template <bool kNL>
+void gather_corner_row(const Lattice& lat, const RowAccess& rows, long j, long k, double* fx,
+                       double* fy, double* fz) {
+  const std::size_t n = lat.grid.nx + 1;
+  const double h = 0.5 * lat.cell_size, l = lat.cell_size;
+  for (std::size_t i = 0; i < n; ++i) fx[i] = fy[i] = fz[i] = 0.0;
+  const Row row = rows.corner(j, k);
+  const Row self = shift(row, 1);
+  const auto& ref = lat.reference_stiffness;
+  // Edge bars: +x (own slot), -x (slot of i-1); +y, -y; +z, -z.
+  const float* kx = rows.corner_stiffness(kEdgeX, j, k);
+  add_bar_ends<kNL, 2, 0, 0>(n, h, l, ref[kEdgeX], kx + 1, self, shift(row, 2), fx, fy, fz);
+  add_bar_ends<kNL, -2, 0, 0>(n, h, l, ref[kEdgeX], kx, self, row, fx, fy, fz);
+  add_bar_ends<kNL, 0, 2, 0>(n, h, l, ref[kEdgeY], rows.corner_stiffness(kEdgeY, j, k) + 1, self,
+                             shift(rows.corner(j + 1, k), 1), fx, fy, fz);
+  add_bar_ends<kNL, 0, -2, 0>(n, h, l, ref[kEdgeY], rows.corner_stiffness(kEdgeY, j - 1, k) + 1,
+                              self, shift(rows.corner(j - 1, k), 1), fx, fy, fz);
+  add_bar_ends<kNL, 0, 0, 2>(n, h, l, ref[kEdgeZ], rows.corner_stiffness(kEdgeZ, j, k) + 1, self,
+                             shift(rows.corner(j, k + 1), 1), fx, fy, fz);
+  add_bar_ends<kNL, 0, 0, -2>(n, h, l, ref[kEdgeZ], rows.corner_stiffness(kEdgeZ, j, k - 1) + 1,
+                              self, shift(rows.corner(j, k - 1), 1), fx, fy, fz);
+  add_corner_diagonals<kNL>(std::make_integer_sequence<int, 8>{}, lat, rows, j, k, n, self, fx, fy,
+                            fz);
+}
+
+// Forces on the nx centre nodes of row (j, k), into f[0..nx-1].
+template <bool kNL>
+void gather_centre_row(const Lattice& lat, const RowAccess& rows, long j, long k, double* fx,
+                       double* fy, double* fz) {
+  const std::size_t n = lat.grid.nx;
+  const double h = 0.5 * lat.cell_size, l = lat.cell_size;
+  for (std::size_t i = 0; i < n; ++i) fx[i] = fy[i] = fz[i] = 0.0;
+  const Row row = rows.centre(j, k);
+  const Row self = shift(row, 1);
+  const auto& ref = lat.reference_stiffness;
+  add_centre_diagonals<kNL>(std::make_integer_sequence<int, 8>{}, lat, rows, j, k, n, self, fx, fy,
+                            fz);
+  const float* kx = rows.centre_stiffness(kCentreX, j, k);
+  add_bar_ends<kNL, 2, 0, 0>(n, h, l, ref[kCentreX], kx + 1, self, shift(row, 2), fx, fy, fz);
+  add_bar_ends<kNL, -2, 0, 0>(n, h, l, ref[kCentreX], kx, self, row, fx, fy, fz);
+  add_bar_ends<kNL, 0, 2, 0>(n, h, l, ref[kCentreY], rows.centre_stiffness(kCentreY, j, k) + 1,
+                             self, shift(rows.centre(j + 1, k), 1), fx, fy, fz);
+  add_bar_ends<kNL, 0, -2, 0>(n, h, l, ref[kCentreY], rows.centre_stiffness(kCentreY, j - 1, k) + 1,
+                              self, shift(rows.centre(j - 1, k), 1), fx, fy, fz);
+  add_bar_ends<kNL, 0, 0, 2>(n, h, l, ref[kCentreZ], rows.centre_stiffness(kCentreZ, j, k) + 1,
+                             self, shift(rows.centre(j, k + 1), 1), fx, fy, fz);
+  add_bar_ends<kNL, 0, 0, -2>(n, h, l, ref[kCentreZ], rows.centre_stiffness(kCentreZ, j, k - 1) + 1,
+                              self, shift(rows.centre(j, k - 1), 1), fx, fy, fz);
+}
+
+// v^{n+1/2} = a v + b F, u^{n+1} = u + dt v^{n+1/2}; returns sum c dt vbar^2.
+double update_row(std::size_t n, std::size_t offset, const NodeCoefficients& c, NodeState& s,
+                  double dt, const double* __restrict fx, const double* __restrict fy,
+                  const double* __restrict fz) {
+  const double* __restrict ax = c.a[0].data() + offset;
+  const double* __restrict ay = c.a[1].data() + offset;
+  const double* __restrict az = c.a[2].data() + offset;
+  const double* __restrict bx = c.b[0].data() + offset;
+  const double* __restrict by = c.b[1].data() + offset;
+  const double* __restrict bz = c.b[2].data() + offset;
+  const double* __restrict cdt = c.damping_dt.data() + offset;
+  double* __restrict vx = s.v[0].data() + offset;
+  double* __restrict vy = s.v[1].data() + offset;
+  double* __restrict vz = s.v[2].data() + offset;
+  const double* __restrict ux = s.u[0].data() + offset;
+  const double* __restrict uy = s.u[1].data() + offset;
+  const double* __restrict uz = s.u[2].data() + offset;
+  double* __restrict nx = s.u_next[0].data() + offset;
+  double* __restrict ny = s.u_next[1].data() + offset;
+  double* __restrict nz = s.u_next[2].data() + offset;
+  double dissipated = 0.0;
+#pragma omp simd reduction(+ : dissipated)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double wx = ax[i] * vx[i] + bx[i] * fx[i];
+    const double wy = ay[i] * vy[i] + by[i] * fy[i];
+    const double wz = az[i] * vz[i] + bz[i] * fz[i];
+    const double mx = 0.5 * (vx[i] + wx), my = 0.5 * (vy[i] + wy), mz = 0.5 * (vz[i] + wz);
+    dissipated += cdt[i] * (mx * mx + my * my + mz * mz);
+    vx[i] = wx;
+    vy[i] = wy;
+    vz[i] = wz;
+    nx[i] = ux[i] + dt * wx;
+    ny[i] = uy[i] + dt * wy;
+    nz[i] = uz[i] + dt * wz;
+  }
+  return dissipated;
+}
+
+// Runs `per_row(kind, j, k, row_offset, fx, fy, fz)` over every row of both
+// node kinds in parallel, each thread with its own row force buffer.
+template <typename PerRow>
+void for_each_row(const LatticeGrid& g, PerRow&& per_row) {
+  const long corner_rows = long(g.corner_rows());
+  const long centre_rows = long(g.centre_rows());
+#pragma omp parallel
+  {
+    std::vector<double> buffer(3 * g.row_stride);
+    double* fx = buffer.data();
+    double* fy = fx + g.row_stride;
+    double* fz = fy + g.row_stride;
+#pragma omp for schedule(static) nowait
+    for (long r = 0; r < corner_rows; ++r) {
+      per_row(NodeKind::Corner, r % (g.ny + 1), r / (g.ny + 1), r, fx, fy, fz);
+    }
+#pragma omp for schedule(static)
+    for (long r = 0; r < centre_rows; ++r) {
+      per_row(NodeKind::Centre, r % g.ny, r / g.ny, r, fx, fy, fz);
+    }
+  }
+}
+
+template <bool kNL>
+void gather_row(const Lattice& lat, const RowAccess& rows, NodeKind kind, long j, long k,
+                double* fx, double* fy, double* fz) {
+  if (kind == NodeKind::Corner) {
+    gather_corner_row<kNL>(lat, rows, j, k, fx, fy, fz);
+  } else {
+    gather_centre_row<kNL>(lat, rows, j, k, fx, fy, fz);
+  }
+}
+
+std::vector<double> zero_row(const LatticeGrid& g) { return std::vector<double>(g.row_stride + 8); }
+
+template <bool kNL>
+double integrate_step_impl(const Lattice& lat, const NodeCoefficients& cc,
+                           const NodeCoefficients& zc, State& state, double dt) {
+  const LatticeGrid& g = lat.grid;
+  const std::vector<double> zeros = zero_row(g);
+  const RowAccess rows(lat, state.corners.u, state.centres.u, zeros.data());
+  // One partial sum per row, added in row order afterwards: the same bits
+  // whatever the thread count.
+  std::vector<double> corner_sums(g.corner_rows()), centre_sums(g.centre_rows());
+  for_each_row(g, [&](NodeKind kind, long j, long k, long r, double* fx, double* fy, double* fz) {
+    gather_row<kNL>(lat, rows, kind, j, k, fx, fy, fz);
+    const std::size_t offset = std::size_t(r) * g.row_stride + 1;
+    if (kind == NodeKind::Corner) {
+      corner_sums[r] = update_row(g.nx + 1, offset, cc, state.corners, dt, fx, fy, fz);
+    } else {
+      centre_sums[r] = update_row(g.nx, offset, zc, state.centres, dt, fx, fy, fz);
+    }
+  });
+  double dissipated = 0.0;
+  for (double s : corner_sums) dissipated += s;
+  for (double s : centre_sums) dissipated += s;
+  return dissipated;
+}
+
+template <bool kNL>
+void internal_forces_impl(const Lattice& lat, const State& state, ForceField& cf,
+                          ForceField& zf) {
+  const LatticeGrid& g = lat.grid;
+  for (int a = 0; a < 3; ++a) {
+    cf[a].assign(g.corner_slots(), 0.0);
+    zf[a].assign(g.centre_slots(), 0.0);
+  }
+  const std::vector<double> zeros = zero_row(g);
+  const RowAccess rows(lat, state.corners.u, state.centres.u, zeros.data());
+  for_each_row(g, [&](NodeKind kind, long j, long k, long r, double* fx, double* fy, double* fz) {
+    gather_row<kNL>(lat, rows, kind, j, k, fx, fy, fz);
+    ForceField& out = kind == NodeKind::Corner ? cf : zf;
+    const std::size_t n = kind == NodeKind::Corner ? g.nx + 1 : g.nx;
+    const std::size_t offset = std::size_t(r) * g.row_stride + 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      out[0][offset + i] = fx[i];
+      out[1][offset + i] = fy[i];
+      out[2][offset + i] = fz[i];
+    }
+  });
+}
+
+// Sum over the bars of one family of k e(u) e(w) / 2, bars counted once at
+// their start node.
+template <bool kNL>
+double family_energy(const Lattice& lat, int family, const State& state, bool mixed) {
+  const LatticeGrid& g = lat.grid;
+  const bool starts_at_corner = family <= kEdgeZ;
+  const NodeState& from = starts_at_corner ? state.corners : state.centres;
+  const bool end_is_corner = family <= kEdgeZ || family >= kDiagonal0;
+  const NodeState& to = end_is_corner ? state.corners : state.centres;
+  const Vec3 x = lat.bar_vector(family);
+  const double l0 = std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
+  const long rows = long(starts_at_corner ? g.corner_rows() : g.centre_rows());
+  const std::uint32_t row_len = starts_at_corner ? g.ny + 1 : g.ny;
+  const std::size_t n = starts_at_corner ? g.nx + 1 : g.nx;
+  std::vector<double> sums(rows, 0.0);
+#pragma omp parallel for schedule(static)
+  for (long r = 0; r < rows; ++r) {
+    const long j = r % row_len, k = r / row_len;
+    long ej = j, ek = k, ei = 0;
+    if (family == kEdgeX || family == kCentreX) ei = 1;
+    if (family == kEdgeY || family == kCentreY) ej += 1;
+    if (family == kEdgeZ || family == kCentreZ) ek += 1;
+    if (family >= kDiagonal0) {
+      const int d = family - kDiagonal0;
+      ei = d & 1;
+      ej += (d >> 1) & 1;
+      ek += (d >> 2) & 1;
+    }
+    const bool end_row_exists =
+        end_is_corner ? (ej <= long(g.ny) && ek <= long(g.nz)) : (ej < long(g.ny) && ek < long(g.nz));
+    if (!end_row_exists) continue;
+    const std::size_t start = std::size_t(r) * g.row_stride + 1;
+    const std::size_t end = (end_is_corner ? g.corner_row(ej, ek) : g.centre_row(ej, ek)) *
+                                g.row_stride +
+                            1 + ei;
+    const float* k_bar = lat.stiffness[family].data() + start;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (k_bar[i] == 0.0f) continue;
+      const double e_u = elongation<kNL>(x.x, x.y, x.z, l0, to.u[0][end + i] - from.u[0][start + i],
+                                         to.u[1][end + i] - from.u[1][start + i],
+                                         to.u[2][end + i] - from.u[2][start + i]);
+      const double e_w =
+          mixed ? elongation<kNL>(x.x, x.y, x.z, l0,
+                                  to.u_next[0][end + i] - from.u_next[0][start + i],
+                                  to.u_next[1][end + i] - from.u_next[1][start + i],
+                                  to.u_next[2][end + i] - from.u_next[2][start + i])
+                : e_u;
+      sum += 0.5 * lat.reference_stiffness[family] * double(k_bar[i]) * e_u * e_w;
+    }
+    sums[r] = sum;
+  }
+  double total = 0.0;
+  for (double s : sums) total += s;
+  return total;
+}
+
+}  // namespace
+
+double integrate_step(const Lattice& lattice, const NodeCoefficients& corner_coefficients,
+                      const NodeCoefficients& centre_coefficients, State& state, double dt,
+                      Geometry geometry) {
+  return geometry == Geometry::Nonlinear
+             ? integrate_step_impl<true>(lattice, corner_coefficients, centre_coefficients, state, dt)
+             : integrate_step_impl<false>(lattice, corner_coefficients, centre_coefficients, state,
+                                          dt);
+}
+
+void internal_forces(const Lattice& lattice, const State& state, Geometry geometry,
+                     ForceField& corner_forces, ForceField& centre_forces) {
+  if (geometry == Geometry::Nonlinear) {
+    internal_forces_impl<true>(lattice, state, corner_forces, centre_forces);
+  } else {
+    internal_forces_impl<false>(lattice, state, corner_forces, centre_forces);
+  }
+}
+
+double elastic_energy(const Lattice& lattice, const State& state, Geometry geometry, bool mixed) {
+  double total = 0.0;
+  for (int f = 0; f < kBarFamilyCount; ++f) {
+    total += geometry == Geometry::Nonlinear ? family_energy<true>(lattice, f, state, mixed)
+                                             : family_energy<false>(lattice, f, state, mixed);
+  }
+  return total;
+}
+
+}  // namespace ldem

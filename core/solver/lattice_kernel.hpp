@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: Apache-2.0
+// The lattice kernel: bar forces gathered node by node (owner writes, so the
+// bits are the same for any thread count), the central-difference update, and
+// the bar energy. One inline bar evaluator serves them all.
+#pragma once
+
+#include <array>
+
+#include "lattice/lattice.hpp"
+#include "solver/state.hpp"
+
+namespace ldem {
+
+using ForceField = std::array<AlignedVector<double>, 3>;
+
+/// One central-difference step for every node: F^n = F_int(u^n) from `state.u`,
+/// v^{n+1/2} = a v^{n-1/2} + b F^n into `state.v`, u^{n+1} = u^n + dt v^{n+1/2}
+/// into `state.u_next`. Returns the energy (J) the mass-proportional damping
+/// dissipated in the step, sum of c dt |(v^{n-1/2} + v^{n+1/2})/2|^2.
+/// External loads and prescribed motion are applied afterwards by the caller.
+double integrate_step(const Lattice& lattice, const NodeCoefficients& corner_coefficients,
+                      const NodeCoefficients& centre_coefficients, State& state, double dt,
+                      Geometry geometry);
+
+/// Internal nodal forces F_int(u) (N) of displacement `state.u`, into the
+/// given fields (resized to the slot counts).
+void internal_forces(const Lattice& lattice, const State& state, Geometry geometry,
+                     ForceField& corner_forces, ForceField& centre_forces);
+
+/// Elastic energy (J): sum over bars of k e(u) e(w) / 2, with e the bar
+/// elongation, u = state.u and w = state.u_next when `mixed`, else w = u.
+/// The mixed form is the one that closes the discrete energy balance exactly.
+double elastic_energy(const Lattice& lattice, const State& state, Geometry geometry, bool mixed);
+
+}  // namespace ldem

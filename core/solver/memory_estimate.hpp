@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: Apache-2.0
+// Bytes a run's lattice, state and coefficients take, from the grid alone.
+#pragma once
+
+#include <cstdint>
+
+#include "lattice/lattice_grid.hpp"
+
+namespace ldem {
+
+/// Per corner slot: mass, damping, 3 DOF masks, 3 edge stiffnesses (float),
+/// u, u_next, v (9 doubles), a and b per DOF and c dt (7 doubles).
+inline constexpr std::uint64_t kBytesPerCornerSlot = 8 + 8 + 3 + 3 * 4 + 9 * 8 + 7 * 8;
+/// Per centre slot: as a corner, with 11 stiffnesses (3 centre bars, 8 diagonals).
+inline constexpr std::uint64_t kBytesPerCentreSlot = 8 + 8 + 3 + 11 * 4 + 9 * 8 + 7 * 8;
+
+inline std::uint64_t estimate_state_bytes(const LatticeGrid& g) {
+  return g.corner_slots() * kBytesPerCornerSlot + g.centre_slots() * kBytesPerCentreSlot;
+}
+
+}  // namespace ldem

@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: Apache-2.0
+// One step: the kernel sweep integrates every node with its internal force;
+// then the few DOFs with external forces, prescribed motion or dashpots are
+// corrected, each keeping the ledger exact: for every DOF the step satisfies
+//   m (v+ - v-) = dt (F_int + F_ext) - c dt (v+ + v-)/2,
+// so that, with the mixed elastic energy, kinetic + elastic + damping +
+// absorbed = external work holds to round-off for linear bars.
+#include "solver/simulation.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+
+#include "solver/lattice_kernel.hpp"
+
+namespace ldem {
+namespace {
+
+void set_up_coefficients(const NodeTable& table, const std::vector<Dashpot>& dashpots,
+                         bool with_dashpots, double dt, NodeCoefficients& c) {
+  const std::size_t slots = table.mass.size();
+  std::array<std::vector<double>, 3> dashpot_c;
+  for (auto& d : dashpot_c) d.assign(slots, 0.0);
+  if (with_dashpots) {
+    for (const Dashpot& d : dashpots) dashpot_c[d.axis][d.slot] += d.coefficient;
+  }
+  c.damping_dt.assign(slots, 0.0);
+  for (int a = 0; a < 3; ++a) {
+    c.a[a].assign(slots, 0.0);
+    c.b[a].assign(slots, 0.0);
+  }
+  for (std::size_t s = 0; s < slots; ++s) {
+    const double m = table.mass[s];
+    if (m <= 0) continue;  // ghost slot
+    c.damping_dt[s] = table.damping[s] * dt;
+    for (int a = 0; a < 3; ++a) {
+      if (table.fixed[a][s]) continue;
+      const double half_c_dt = 0.5 * dt * (table.damping[s] + dashpot_c[a][s]);
+      c.a[a][s] = (m - half_c_dt) / (m + half_c_dt);
+      c.b[a][s] = dt / (m + half_c_dt);
+    }
+  }
+}
+
+}  // namespace
+
+Simulation::Simulation(const Model& model, Lattice lattice)
+    : model_(model), lattice_(std::move(lattice)) {}
+
+Result<std::unique_ptr<Simulation>> Simulation::create(const Model& model,
+                                                       const SimulationOptions& options) {
+  if (!(model.report.dt > 0)) {
+    return Status(StatusCode::kFailedPrecondition, "model has no time step: validate it first");
+  }
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  std::unique_ptr<Simulation> sim(new Simulation(model, assemble(model)));
+  sim->dt_ = model.report.dt;
+  const LatticeGrid& g = sim->lattice_.grid;
+  sim->state_.corners.resize(g.corner_slots());
+  sim->state_.centres.resize(g.centre_slots());
+  set_up_coefficients(sim->lattice_.corners, sim->lattice_.dashpots, true, sim->dt_,
+                      sim->corner_coefficients_);
+  set_up_coefficients(sim->lattice_.centres, {}, false, sim->dt_, sim->centre_coefficients_);
+  sim->loads_ = build_nodal_loads(model, sim->lattice_);
+  sim->forced_v_old_.resize(sim->loads_.forced.size());
+  sim->prescribed_v_old_.resize(sim->loads_.prescribed.size());
+  sim->dashpot_v_old_.resize(sim->lattice_.dashpots.size());
+  return sim;
+}
+
+void Simulation::compute_step() {
+  auto v_of = [this](const Dof& d) -> double& { return state_.nodes(d.kind).v[d.axis][d.slot]; };
+  for (std::size_t i = 0; i < loads_.forced.size(); ++i) forced_v_old_[i] = v_of(loads_.forced[i].dof);
+  for (std::size_t i = 0; i < loads_.prescribed.size(); ++i) {
+    prescribed_v_old_[i] = v_of(loads_.prescribed[i].dof);
+  }
+  for (std::size_t i = 0; i < lattice_.dashpots.size(); ++i) {
+    dashpot_v_old_[i] = state_.corners.v[lattice_.dashpots[i].axis][lattice_.dashpots[i].slot];
+  }
+  ledger_.damping += integrate_step(lattice_, corner_coefficients_, centre_coefficients_, state_,
+                                    dt_, model_.geometry);
+  const double t = time();
+  apply_forces(t);
+  apply_prescribed(t + dt_);
+  absorb_in_dashpots();
+}
+
+void Simulation::commit_step() {
+  state_.corners.swap_positions();
+  state_.centres.swap_positions();
+  ++state_.step;
+}
+
+// v+ = v_free + b F_ext; the sweep counted damping with v_free, so the
+// difference to v+ is added here.
+void Simulation::apply_forces(double t) {
+  for (std::size_t i = 0; i < loads_.forced.size(); ++i) {
+    const ForcedDof& f = loads_.forced[i];
+    double force = 0;
+    for (const ForcedDof::Term& term : f.terms) {
+      force += term.weight * model_.excitations[term.excitation].time_function(t);
+    }
+    NodeState& s = state_.nodes(f.dof.kind);
+    const NodeCoefficients& c =
+        f.dof.kind == NodeKind::Corner ? corner_coefficients_ : centre_coefficients_;
+    const double v_old = forced_v_old_[i];
+    const double v_free = s.v[f.dof.axis][f.dof.slot];
+    const double v_new = v_free + c.b[f.dof.axis][f.dof.slot] * force;
+    s.v[f.dof.axis][f.dof.slot] = v_new;
+    s.u_next[f.dof.axis][f.dof.slot] = s.u[f.dof.axis][f.dof.slot] + dt_ * v_new;
+    ledger_.external_work += force * dt_ * 0.5 * (v_old + v_new);
+    const double cdt = c.damping_dt[f.dof.slot];
+    ledger_.damping += 0.25 * cdt * ((v_old + v_new) * (v_old + v_new) - (v_old + v_free) * (v_old + v_free));
+  }
+}
+
+// The reaction R that makes u^{n+1} = g(t_{n+1}) does work R dt (v- + v+)/2.
+void Simulation::apply_prescribed(double t_next) {
+  for (std::size_t i = 0; i < loads_.prescribed.size(); ++i) {
+    const PrescribedDof& p = loads_.prescribed[i];
+    if (t_next > p.release_time * (1 + 1e-12)) continue;
+    const ExcitationModel& ex = model_.excitations[p.excitation];
+    NodeState& s = state_.nodes(p.dof.kind);
+    const NodeCoefficients& c =
+        p.dof.kind == NodeKind::Corner ? corner_coefficients_ : centre_coefficients_;
+    const double target = ex.amplitude * ex.time_function(t_next);
+    const double v_old = prescribed_v_old_[i];
+    const double v_free = s.v[p.dof.axis][p.dof.slot];
+    const double v_new = (target - s.u[p.dof.axis][p.dof.slot]) / dt_;
+    const double reaction = (v_new - v_free) / c.b[p.dof.axis][p.dof.slot];
+    s.v[p.dof.axis][p.dof.slot] = v_new;
+    s.u_next[p.dof.axis][p.dof.slot] = s.u[p.dof.axis][p.dof.slot] + dt_ * v_new;
+    ledger_.external_work += reaction * dt_ * 0.5 * (v_old + v_new);
+    const double cdt = c.damping_dt[p.dof.slot];
+    ledger_.damping += 0.25 * cdt * ((v_old + v_new) * (v_old + v_new) - (v_old + v_free) * (v_old + v_free));
+  }
+}
+
+void Simulation::absorb_in_dashpots() {
+  for (std::size_t i = 0; i < lattice_.dashpots.size(); ++i) {
+    const Dashpot& d = lattice_.dashpots[i];
+    const double v_mid = 0.5 * (dashpot_v_old_[i] + state_.corners.v[d.axis][d.slot]);
+    ledger_.absorbed += d.coefficient * dt_ * v_mid * v_mid;
+  }
+}
+
+double Simulation::kinetic_energy() const {
+  double total = 0;
+  for (NodeKind kind : {NodeKind::Corner, NodeKind::Centre}) {
+    const NodeTable& t = lattice_.nodes(kind);
+    const NodeState& s = state_.nodes(kind);
+    for (std::size_t i = 0; i < t.mass.size(); ++i) {
+      total += 0.5 * t.mass[i] * (s.v[0][i] * s.v[0][i] + s.v[1][i] * s.v[1][i] + s.v[2][i] * s.v[2][i]);
+    }
+  }
+  return total;
+}
+
+double Simulation::mixed_elastic_energy() const {
+  return elastic_energy(lattice_, state_, model_.geometry, true);
+}
+
+}  // namespace ldem

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: Apache-2.0
+// A running LDEM model: lattice, state, loads and the energy ledger, advanced
+// one central-difference step at a time (Eq. 5-6).
+#pragma once
+
+#include <memory>
+
+#include "common/status.hpp"
+#include "lattice/lattice.hpp"
+#include "loads/nodal_loads.hpp"
+#include "solver/state.hpp"
+
+namespace ldem {
+
+/// The integrals of the energy balance (J), summed step by step.
+struct EnergyLedger {
+  double external_work = 0;  // by forces and prescribed displacements
+  double damping = 0;        // dissipated by mass-proportional damping
+  double absorbed = 0;       // dissipated by the boundary dashpots
+};
+
+struct SimulationOptions {
+  int threads = 0;  // OpenMP threads; 0: the OpenMP default
+};
+
+class Simulation {
+ public:
+  /// Assembles the model's lattice and sets up the step; the model must come
+  /// from validate(), whose report holds the time step.
+  static Result<std::unique_ptr<Simulation>> create(const Model& model,
+                                                    const SimulationOptions& options);
+
+  /// Computes step n -> n+1: afterwards state().u still holds u^n,
+  /// state().u_next holds u^{n+1} and state().v holds v^{n+1/2}. Call
+  /// commit_step() to make u^{n+1} current.
+  void compute_step();
+  void commit_step();
+
+  const Model& model() const { return model_; }
+  const Lattice& lattice() const { return lattice_; }
+  const State& state() const { return state_; }
+  const EnergyLedger& ledger() const { return ledger_; }
+  double dt() const { return dt_; }
+  std::uint64_t step_index() const { return state_.step; }
+  double time() const { return double(state_.step) * dt_; }
+
+  /// 1/2 sum m |v|^2 (J) of the current velocities.
+  double kinetic_energy() const;
+  /// Elastic energy (J) in the mixed form of u and u_next (after compute_step).
+  double mixed_elastic_energy() const;
+
+ private:
+  Simulation(const Model& model, Lattice lattice);
+  void apply_forces(double t);
+  void apply_prescribed(double t_next);
+  void absorb_in_dashpots();
+
+  const Model& model_;
+  Lattice lattice_;
+  NodalLoads loads_;
+  State state_;
+  NodeCoefficients corner_coefficients_, centre_coefficients_;
+  EnergyLedger ledger_;
+  double dt_ = 0;
+  // v^{n-1/2} of the DOFs that loads and dashpots touch, saved before the sweep.
+  std::vector<double> forced_v_old_, prescribed_v_old_, dashpot_v_old_;
+};
+
+}  // namespace ldem

@@ -39,6 +39,9 @@ class Simulation {
   const Model& model() const { return model_; }
   const Lattice& lattice() const { return lattice_; }
   const State& state() const { return state_; }
+  /// Replaces the dynamic state (initial conditions, or a resumed run); the
+  /// arrays must have the lattice's slot counts and zero ghosts.
+  void set_state(State state) { state_ = std::move(state); }
   const EnergyLedger& ledger() const { return ledger_; }
   double dt() const { return dt_; }
   std::uint64_t step_index() const { return state_.step; }

@@ -1,0 +1,165 @@
+// SPDX-License-Identifier: Apache-2.0
+// The central-difference step: stability limit, exact energy balance,
+// determinism across thread counts, symmetry faces.
+#include "solver/simulation.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "run/run.hpp"
+#include "support/model_builder.hpp"
+
+namespace ldem {
+namespace {
+
+// Total energy after `steps` steps from a random initial displacement.
+double energy_growth(Model m, double dt_factor, int steps) {
+  testing::derive_time_step(m);
+  m.report.dt = dt_factor * m.report.dt_limit;
+  auto sim = Simulation::create(m, {});
+  EXPECT_TRUE(sim.ok());
+  State s = sim.value()->state();
+  std::uint64_t h = 12345;
+  const LatticeGrid& g = sim.value()->lattice().grid;
+  for (NodeKind kind : {NodeKind::Corner, NodeKind::Centre}) {
+    const auto& mass = sim.value()->lattice().nodes(kind).mass;
+    for (int a = 0; a < 3; ++a) {
+      for (std::size_t i = 0; i < mass.size(); ++i) {
+        h = h * 6364136223846793005ull + 1442695040888963407ull;
+        if (mass[i] > 0) s.nodes(kind).u[a][i] = 1e-6 * (double(h >> 11) * 0x1.0p-53 - 0.5);
+      }
+    }
+  }
+  (void)g;
+  sim.value()->set_state(std::move(s));
+  sim.value()->compute_step();
+  const double e0 = sim.value()->kinetic_energy() + sim.value()->mixed_elastic_energy();
+  sim.value()->commit_step();
+  for (int n = 1; n < steps; ++n) {
+    sim.value()->compute_step();
+    sim.value()->commit_step();
+  }
+  sim.value()->compute_step();
+  // Beyond the limit the mixed energy is indefinite: its size is what grows.
+  return std::abs(sim.value()->kinetic_energy() + sim.value()->mixed_elastic_energy()) / e0;
+}
+
+TEST(StableStep, LimitOfAFreeBoxSeparatesStableFromUnstableSteps) {
+  Model m = testing::box_model(6, 5, 4);
+  m.geometry = Geometry::Linearised;
+  // The estimate is sharp: 1 % below it the energy is conserved, 2 % above it explodes.
+  EXPECT_LT(std::abs(energy_growth(m, 0.99, 3000) - 1), 1e-6);
+  const double unstable = energy_growth(m, 1.02, 1000);
+  EXPECT_FALSE(unstable < 1e3) << unstable;  // NaN (overflow) counts as growth
+}
+
+TEST(StableStep, LimitMatchesTheLatticeValuesOfTheSpec) {
+  // SPEC 2.2: interior nodes alone allow 0.646 L/c; the light edge and corner
+  // nodes of a free box lower it to about 0.557 L/c (c = sqrt(E/rho)).
+  Model free_box = testing::box_model(8, 8, 8);
+  const double l_over_c = 0.5 / std::sqrt(0.33e9 / 1750);
+  const double free_limit = estimate_stability(assemble(free_box)).dt_limit / l_over_c;
+  EXPECT_NEAR(free_limit, 0.557, 0.005);
+  // A fixed box's spectrum lies inside the infinite lattice's and fills it as
+  // the box grows, so its limit approaches 0.646 from above.
+  Model fixed_box = testing::box_model(16, 16, 16);
+  fixed_box.faces.fill(BoundaryKind::Fixed);
+  const double fixed_limit = estimate_stability(assemble(fixed_box)).dt_limit / l_over_c;
+  EXPECT_GT(fixed_limit, 0.646 * 0.998);
+  EXPECT_LT(fixed_limit, 0.646 * 1.01);
+}
+
+ExcitationModel ricker_force(Vec3 point, Axis axis, double amplitude, double f, double delay) {
+  return {"pulse", amplitude, TimeFunction(Ricker{f, delay}), PointForceTarget{point, axis}};
+}
+
+class QuietObserver : public RunObserver {};
+
+RunOutcome run_in_memory(const Model& m, int threads = 0) {
+  QuietObserver observer;
+  RunRequest request;
+  request.model = &m;
+  request.threads = threads;
+  auto out = run(request, observer);
+  EXPECT_TRUE(out.ok()) << out.status().to_string();
+  return std::move(out).value();
+}
+
+double max_relative_residual(const EnergySeries& e) {
+  double worst = 0, work = 0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    work = std::max(work, std::abs(e.external_work[i]));
+    worst = std::max(worst, std::abs(e.residual[i]));
+  }
+  return worst / work;
+}
+
+Model loaded_block(Geometry geometry) {
+  Model m = testing::box_model(8, 6, 7);
+  m.geometry = geometry;
+  m.faces[int(Face::ZMin)] = BoundaryKind::Fixed;
+  m.excitations.push_back(ricker_force({2.0, 1.5, 3.5}, Axis::Z, 1e5, 60, 0.02));
+  m.excitations.push_back(ricker_force({1.0, 1.0, 1.0}, Axis::X, 5e4, 40, 0.03));
+  m.end_time = 0.12;
+  m.outputs.energy_interval = 0.002;
+  testing::derive_time_step(m);
+  return m;
+}
+
+TEST(EnergyBalance, UndampedLinearRunClosesToRoundOff) {
+  const RunOutcome out = run_in_memory(loaded_block(Geometry::Linearised));
+  EXPECT_GT(out.records.energy.external_work.back(), 0);
+  EXPECT_LT(max_relative_residual(out.records.energy), 1e-12);
+}
+
+TEST(EnergyBalance, UndampedNonlinearRunStaysBelowOnePerThousand) {
+  const RunOutcome out = run_in_memory(loaded_block(Geometry::Nonlinear));
+  const double residual = max_relative_residual(out.records.energy);
+  std::printf("nonlinear undamped: max |residual| / work = %.3e\n", residual);
+  EXPECT_LT(residual, 1e-3);
+}
+
+TEST(EnergyBalance, DampedAbsorbingRunWithPrescribedMotionCloses) {
+  Model m = testing::box_model(10, 4, 8);
+  m.geometry = Geometry::Linearised;
+  m.materials[0].damping_ratio = 0.05;
+  m.reference_frequency = 50;
+  m.faces = {BoundaryKind::Symmetry, BoundaryKind::Absorbing, BoundaryKind::Symmetry,
+             BoundaryKind::Symmetry, BoundaryKind::Absorbing, BoundaryKind::Free};
+  m.excitations.push_back({"burst", 1e-3, TimeFunction(SineBurst{50, 0.0, 0.04}),
+                           PrescribedDisplacementTarget{{0.25, 0.25, 3.75}, Axis::Z, 0.04}});
+  m.excitations.push_back(ricker_force({3.0, 1.0, 4.0}, Axis::X, 1e4, 50, 0.03));
+  m.end_time = 0.2;
+  m.outputs.energy_interval = 0.002;
+  testing::derive_time_step(m);
+  const RunOutcome out = run_in_memory(m);
+  const EnergySeries& e = out.records.energy;
+  EXPECT_GT(e.damping.back(), 0);
+  EXPECT_GT(e.absorbed.back(), 0);
+  EXPECT_LT(max_relative_residual(e), 1e-12);
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
+  Model m = loaded_block(Geometry::Nonlinear);
+  m.faces[int(Face::XMax)] = BoundaryKind::Absorbing;
+  m.materials[0].damping_ratio = 0.02;
+  m.reference_frequency = 50;
+  testing::derive_time_step(m);
+  m.outputs.probes.push_back({"a", {3.0, 1.5, 3.5}});
+  m.outputs.probe_interval = 0;
+  const RunOutcome one = run_in_memory(m, 1);
+  const RunOutcome two = run_in_memory(m, 2);
+  ASSERT_EQ(one.records.probes[0].displacement.size(), two.records.probes[0].displacement.size());
+  EXPECT_EQ(0, std::memcmp(one.records.probes[0].displacement.data(),
+                           two.records.probes[0].displacement.data(),
+                           one.records.probes[0].displacement.size() * 3 * sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(one.records.energy.elastic.data(), two.records.energy.elastic.data(),
+                           one.records.energy.size() * sizeof(double)));
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+}  // namespace
+}  // namespace ldem

@@ -1,0 +1,850 @@
+// SPDX-License-Identifier: Apache-2.0
+// The HDF5 result file: built under a temporary name, made visible by fsync
+// and rename only when complete (SPEC 5). HDF5 errors become Status at once
+// (STYLE 2.5); the layout is docs/results.md.
+#include "io/result_writer.hpp"
+
+#include <fcntl.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <set>
+#include <string>
+#include <system_error>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace ldem {
+namespace {
+
+namespace fs = std::filesystem;
+
+static_assert(std::is_same_v<hid_t, std::int64_t>, "the header stores hid_t as std::int64_t");
+static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double),
+              "rows of 3 doubles are written straight from std::array");
+
+constexpr std::uint32_t kFormatVersion = 1;
+constexpr unsigned kDeflateLevel = 4;
+// Series chunks: whole rows, at most 4096 of them and about 1 MiB, so a reader
+// of a short window decompresses little and small series stay one chunk.
+constexpr hsize_t kMaxChunkRows = 4096;
+constexpr hsize_t kMaxChunkBytes = hsize_t{1} << 20;
+// A snapshot is one chunk; only a snapshot above this is split into z slabs,
+// since HDF5 refuses chunks of 4 GiB or more.
+constexpr hsize_t kMaxSnapshotChunkBytes = hsize_t{256} << 20;
+// /snapshots/time and /snapshots/step grow by one row per snapshot.
+constexpr hsize_t kSnapshotIndexChunkRows = 256;
+
+/// Owns one HDF5 identifier and releases it with the matching H5?close.
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+  Handle(Handle&& other) noexcept
+      : id_(std::exchange(other.id_, hid_t{-1})), closer_(other.closer_) {}
+  Handle& operator=(Handle&&) = delete;
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { (void)close(); }
+
+  bool valid() const { return id_ >= 0; }
+  hid_t get() const { return id_; }
+  /// Closes now; a negative result is an HDF5 error (the stack holds why).
+  herr_t close() {
+    const herr_t rc = id_ >= 0 ? closer_(id_) : 0;
+    id_ = -1;
+    return rc;
+  }
+
+ private:
+  hid_t id_ = -1;
+  Closer closer_;
+};
+
+herr_t collect_error(unsigned /*n*/, const H5E_error2_t* error, void* data) {
+  auto* out = static_cast<std::vector<std::string>*>(data);
+  if (error->desc != nullptr && error->desc[0] != '\0') {
+    out->emplace_back(error->desc);
+  }
+  return 0;
+}
+
+/// The innermost message of the calling thread's HDF5 error stack, which is the
+/// one that names the file and the OS error (errno, message) where there is one.
+/// H5E calls do not clear the stack, so this must run before any other H5 call.
+std::string hdf5_reason() {
+  std::vector<std::string> messages;
+  (void)H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_error, &messages);
+  (void)H5Eclear2(H5E_DEFAULT);
+  return messages.empty() ? std::string("unknown HDF5 error") : messages.front();
+}
+
+Status h5_error(const std::string& what) {
+  return Status(StatusCode::kUnavailable, what + ": " + hdf5_reason());
+}
+
+Status os_error(const std::string& what, int error) {
+  return Status(StatusCode::kUnavailable, what + ": " + std::generic_category().message(error));
+}
+
+Status invalid(const std::string& message) { return Status(StatusCode::kInvalidArgument, message); }
+
+/// Prefixes a failure with the file it concerns.
+Status about(const fs::path& path, Status status) {
+  if (status.ok()) {
+    return status;
+  }
+  return Status(status.code(), "result file " + path.string() + ": " + status.message(),
+                status.reason(), status.violations());
+}
+
+#define LDEM_WRITER_RETURN_IF_ERROR(expr) \
+  do {                                    \
+    Status ldem_status_ = (expr);         \
+    if (!ldem_status_.ok()) {             \
+      return ldem_status_;                \
+    }                                     \
+  } while (false)
+
+template <typename T>
+struct H5Types;
+template <>
+struct H5Types<double> {
+  static hid_t file() { return H5T_IEEE_F64LE; }
+  static hid_t memory() { return H5T_NATIVE_DOUBLE; }
+};
+template <>
+struct H5Types<std::uint64_t> {
+  static hid_t file() { return H5T_STD_U64LE; }
+  static hid_t memory() { return H5T_NATIVE_UINT64; }
+};
+template <>
+struct H5Types<std::uint32_t> {
+  static hid_t file() { return H5T_STD_U32LE; }
+  static hid_t memory() { return H5T_NATIVE_UINT32; }
+};
+template <>
+struct H5Types<std::int32_t> {
+  static hid_t file() { return H5T_STD_I32LE; }
+  static hid_t memory() { return H5T_NATIVE_INT32; }
+};
+template <>
+struct H5Types<std::uint16_t> {
+  static hid_t file() { return H5T_STD_U16LE; }
+  static hid_t memory() { return H5T_NATIVE_UINT16; }
+};
+template <>
+struct H5Types<std::uint8_t> {
+  static hid_t file() { return H5T_STD_U8LE; }
+  static hid_t memory() { return H5T_NATIVE_UINT8; }
+};
+
+/// Variable-length UTF-8 strings: h5py reads them as str (attributes) or with
+/// .asstr() (datasets), and no length limit has to be chosen.
+Result<Handle> string_type() {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  if (!type.valid()) {
+    return h5_error("cannot make the string type");
+  }
+  if (H5Tset_size(type.get(), H5T_VARIABLE) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0) {
+    return h5_error("cannot make the string type");
+  }
+  return type;
+}
+
+Result<Handle> make_space(const std::vector<hsize_t>& dims, const std::vector<hsize_t>* maxdims) {
+  Handle space(dims.empty() ? H5Screate(H5S_SCALAR)
+                            : H5Screate_simple(static_cast<int>(dims.size()), dims.data(),
+                                               maxdims != nullptr ? maxdims->data() : nullptr),
+               H5Sclose);
+  if (!space.valid()) {
+    return h5_error("cannot make a dataspace");
+  }
+  return space;
+}
+
+Result<Handle> make_group(hid_t parent, const std::string& name) {
+  Handle group(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!group.valid()) {
+    return h5_error("cannot create group " + name);
+  }
+  return group;
+}
+
+Status write_attribute(hid_t object, const char* name, hid_t file_type, hid_t memory_type,
+                       const void* values, const std::vector<hsize_t>& dims) {
+  Result<Handle> space = make_space(dims, nullptr);
+  if (!space.ok()) {
+    return space.status();
+  }
+  Handle attribute(H5Acreate2(object, name, file_type, space->get(), H5P_DEFAULT, H5P_DEFAULT),
+                   H5Aclose);
+  if (!attribute.valid()) {
+    return h5_error(std::string("cannot create attribute ") + name);
+  }
+  if (H5Awrite(attribute.get(), memory_type, values) < 0 || attribute.close() < 0) {
+    return h5_error(std::string("cannot write attribute ") + name);
+  }
+  return {};
+}
+
+template <typename T>
+Status scalar_attribute(hid_t object, const char* name, T value) {
+  return write_attribute(object, name, H5Types<T>::file(), H5Types<T>::memory(), &value, {});
+}
+
+template <typename T, std::size_t N>
+Status array_attribute(hid_t object, const char* name, const std::array<T, N>& values) {
+  return write_attribute(object, name, H5Types<T>::file(), H5Types<T>::memory(), values.data(),
+                         {N});
+}
+
+Status vec3_attribute(hid_t object, const char* name, const Vec3& v) {
+  return array_attribute(object, name, std::array<double, 3>{v.x, v.y, v.z});
+}
+
+Status string_attribute(hid_t object, const char* name, const std::string& value) {
+  Result<Handle> type = string_type();
+  if (!type.ok()) {
+    return type.status();
+  }
+  const char* text = value.c_str();
+  return write_attribute(object, name, type->get(), type->get(), &text, {});
+}
+
+/// How a dataset is stored.
+enum class Storage {
+  kContiguous,  // small fixed arrays
+  kCompressed,  // chunked in whole rows of the first dimension, shuffle + deflate
+  kSeries,      // as kCompressed, and the first dimension is unlimited
+};
+
+/// Rows of the first dimension per chunk: at most kMaxChunkRows and about
+/// kMaxChunkBytes, at least 1 (an empty series still needs a chunk size).
+hsize_t chunk_rows(const std::vector<hsize_t>& dims, hsize_t element_bytes) {
+  hsize_t row_bytes = element_bytes;
+  for (std::size_t d = 1; d < dims.size(); ++d) {
+    row_bytes *= dims[d];
+  }
+  const hsize_t by_bytes = std::max<hsize_t>(1, kMaxChunkBytes / std::max<hsize_t>(1, row_bytes));
+  return std::max<hsize_t>(1, std::min({dims[0], kMaxChunkRows, by_bytes}));
+}
+
+/// Creates a dataset with its `units` attribute. `chunk` (one entry per
+/// dimension) selects chunked, compressed storage; `extendible` makes the
+/// first dimension unlimited.
+Result<Handle> create_dataset(hid_t parent, const std::string& name, hid_t file_type,
+                              const std::vector<hsize_t>& dims, const std::vector<hsize_t>& chunk,
+                              bool extendible, const char* units) {
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (!dcpl.valid()) {
+    return h5_error("cannot make the creation properties of " + name);
+  }
+  std::vector<hsize_t> maxdims = dims;
+  if (!chunk.empty()) {
+    if (extendible) {
+      maxdims[0] = H5S_UNLIMITED;
+    }
+    if (H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) < 0 ||
+        H5Pset_shuffle(dcpl.get()) < 0 || H5Pset_deflate(dcpl.get(), kDeflateLevel) < 0) {
+      return h5_error("cannot set the chunking of " + name);
+    }
+  }
+  Result<Handle> space = make_space(dims, &maxdims);
+  if (!space.ok()) {
+    return space.status();
+  }
+  Handle dataset(H5Dcreate2(parent, name.c_str(), file_type, space->get(), H5P_DEFAULT, dcpl.get(),
+                            H5P_DEFAULT),
+                 H5Dclose);
+  if (!dataset.valid()) {
+    return h5_error("cannot create dataset " + name);
+  }
+  LDEM_WRITER_RETURN_IF_ERROR(string_attribute(dataset.get(), "units", units));
+  return dataset;
+}
+
+/// Writes a whole dataset of `dims` from `values` (row-major, last index fastest).
+template <typename T>
+Status write_dataset(hid_t parent, const std::string& name, const T* values,
+                     const std::vector<hsize_t>& dims, const char* units, Storage storage) {
+  hsize_t count = 1;
+  bool inner_empty = false;
+  for (std::size_t d = 0; d < dims.size(); ++d) {
+    count *= dims[d];
+    inner_empty = inner_empty || (d > 0 && dims[d] == 0);
+  }
+  std::vector<hsize_t> chunk;
+  // A chunk cannot have a zero extent, so an array with an empty inner
+  // dimension is stored contiguously, and a fixed empty one as well.
+  const bool chunked =
+      !dims.empty() && !inner_empty &&
+      (storage == Storage::kSeries || (storage == Storage::kCompressed && count > 0));
+  if (chunked) {
+    chunk = dims;
+    chunk[0] = chunk_rows(dims, sizeof(T));
+  }
+  Result<Handle> dataset = create_dataset(parent, name, H5Types<T>::file(), dims, chunk,
+                                          storage == Storage::kSeries && chunked, units);
+  if (!dataset.ok()) {
+    return dataset.status();
+  }
+  if (count > 0 &&
+      H5Dwrite(dataset->get(), H5Types<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0) {
+    return h5_error("cannot write dataset " + name);
+  }
+  if (dataset->close() < 0) {
+    return h5_error("cannot close dataset " + name);
+  }
+  return {};
+}
+
+/// A 1-D dataset of variable-length strings (a scalar one if `scalar`).
+Status write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& values,
+                     bool scalar) {
+  Result<Handle> type = string_type();
+  if (!type.ok()) {
+    return type.status();
+  }
+  const std::vector<hsize_t> dims =
+      scalar ? std::vector<hsize_t>{} : std::vector<hsize_t>{values.size()};
+  Result<Handle> dataset = create_dataset(parent, name, type->get(), dims, {}, false, "1");
+  if (!dataset.ok()) {
+    return dataset.status();
+  }
+  std::vector<const char*> pointers;
+  pointers.reserve(values.size());
+  for (const std::string& value : values) {
+    pointers.push_back(value.c_str());
+  }
+  if (!pointers.empty() &&
+      H5Dwrite(dataset->get(), type->get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()) < 0) {
+    return h5_error("cannot write dataset " + name);
+  }
+  if (dataset->close() < 0) {
+    return h5_error("cannot close dataset " + name);
+  }
+  return {};
+}
+
+/// The four snapshot fields: name, units, whether a corner field.
+struct SnapshotField {
+  const char* name;
+  const char* units;
+  bool corner;
+  const std::vector<double> Snapshot::*values;
+};
+constexpr std::array<SnapshotField, 4> kSnapshotFields{{
+    {"corner_displacement", "m", true, &Snapshot::corner_displacement},
+    {"corner_velocity", "m/s", true, &Snapshot::corner_velocity},
+    {"centre_displacement", "m", false, &Snapshot::centre_displacement},
+    {"centre_velocity", "m/s", false, &Snapshot::centre_velocity},
+}};
+
+/// The shape of one snapshot row of a field: (nz+1, ny+1, nx+1, 3) or (nz, ny, nx, 3).
+std::vector<hsize_t> snapshot_row(const LatticeGrid& grid, bool corner) {
+  const hsize_t c = corner ? 1 : 0;
+  return {grid.nz + c, grid.ny + c, grid.nx + c, 3};
+}
+
+Status create_snapshots(hid_t file, const LatticeGrid& grid) {
+  Result<Handle> group = make_group(file, "snapshots");
+  if (!group.ok()) {
+    return group.status();
+  }
+  {
+    const std::vector<hsize_t> dims{0}, chunk{kSnapshotIndexChunkRows};
+    Result<Handle> time =
+        create_dataset(group->get(), "time", H5Types<double>::file(), dims, chunk, true, "s");
+    if (!time.ok()) {
+      return time.status();
+    }
+    Result<Handle> step = create_dataset(group->get(), "step", H5Types<std::uint64_t>::file(), dims,
+                                         chunk, true, "1");
+    if (!step.ok()) {
+      return step.status();
+    }
+  }
+  for (const SnapshotField& field : kSnapshotFields) {
+    const std::vector<hsize_t> row = snapshot_row(grid, field.corner);
+    std::vector<hsize_t> dims{0};
+    dims.insert(dims.end(), row.begin(), row.end());
+    std::vector<hsize_t> chunk = dims;
+    chunk[0] = 1;
+    const hsize_t slab_bytes = row[1] * row[2] * row[3] * sizeof(double);
+    chunk[1] = std::clamp<hsize_t>(kMaxSnapshotChunkBytes / slab_bytes, 1, row[0]);
+    Result<Handle> dataset = create_dataset(group->get(), field.name, H5Types<double>::file(), dims,
+                                            chunk, true, field.units);
+    if (!dataset.ok()) {
+      return dataset.status();
+    }
+  }
+  return {};
+}
+
+/// Grows the extendible dataset at `path` by one row and writes `values` into it.
+Status append_row(hid_t file, const std::string& path, hid_t memory_type, const void* values,
+                  hsize_t row, const std::vector<hsize_t>& row_dims) {
+  Handle dataset(H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dataset.valid()) {
+    return h5_error("cannot open dataset " + path);
+  }
+  std::vector<hsize_t> dims{row + 1}, start{row}, count{1};
+  dims.insert(dims.end(), row_dims.begin(), row_dims.end());
+  count.insert(count.end(), row_dims.begin(), row_dims.end());
+  start.resize(dims.size(), 0);
+  if (H5Dset_extent(dataset.get(), dims.data()) < 0) {
+    return h5_error("cannot extend dataset " + path);
+  }
+  Handle file_space(H5Dget_space(dataset.get()), H5Sclose);
+  if (!file_space.valid() || H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(),
+                                                 nullptr, count.data(), nullptr) < 0) {
+    return h5_error("cannot select a row of dataset " + path);
+  }
+  Result<Handle> memory_space = make_space(count, nullptr);
+  if (!memory_space.ok()) {
+    return memory_space.status();
+  }
+  if (H5Dwrite(dataset.get(), memory_type, memory_space->get(), file_space.get(), H5P_DEFAULT,
+               values) < 0 ||
+      dataset.close() < 0) {
+    return h5_error("cannot write dataset " + path);
+  }
+  return {};
+}
+
+std::string utc_now_iso8601() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+Status write_header(hid_t file, const Model& model, const Lattice& lattice) {
+  LDEM_WRITER_RETURN_IF_ERROR(string_attribute(file, "software", "ldem"));
+  LDEM_WRITER_RETURN_IF_ERROR(string_attribute(file, "software_version", LDEM_VERSION));
+  LDEM_WRITER_RETURN_IF_ERROR(string_attribute(file, "scenario_name", model.name));
+  LDEM_WRITER_RETURN_IF_ERROR(string_attribute(file, "created", utc_now_iso8601()));
+  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(file, "format_version", kFormatVersion));
+
+  {
+    Result<Handle> scenario = make_group(file, "scenario");
+    if (!scenario.ok()) {
+      return scenario.status();
+    }
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_strings(scenario->get(), "text", {model.scenario_text}, true));
+  }
+
+  {
+    Result<Handle> group = make_group(file, "model");
+    if (!group.ok()) {
+      return group.status();
+    }
+    const hid_t g = group->get();
+    const ModelReport& r = model.report;
+    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "cells", r.cells));
+    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "nodes", r.nodes));
+    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "bars", r.bars));
+    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "dt", r.dt));
+    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "dt_limit", r.dt_limit));
+    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "steps", r.steps));
+    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "lambda_min", r.lambda_min));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        scalar_attribute(g, "cells_per_wavelength", r.cells_per_wavelength));
+    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "highest_frequency", r.highest_frequency));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        scalar_attribute(g, "memory_estimate_bytes", r.memory_estimate_bytes));
+    LDEM_WRITER_RETURN_IF_ERROR(write_strings(g, "warnings", r.warnings, false));
+  }
+
+  {
+    Result<Handle> group = make_group(file, "lattice");
+    if (!group.ok()) {
+      return group.status();
+    }
+    const hid_t g = group->get();
+    const LatticeGrid& grid = lattice.grid;
+    LDEM_WRITER_RETURN_IF_ERROR(vec3_attribute(g, "origin", lattice.origin));
+    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "cell_size", lattice.cell_size));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        array_attribute(g, "cells", std::array<std::uint32_t, 3>{grid.nx, grid.ny, grid.nz}));
+    LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "cell_material", model.cell_material.data(),
+                                              {grid.nz, grid.ny, grid.nx}, "1",
+                                              Storage::kCompressed));
+
+    Result<Handle> materials = make_group(g, "materials");
+    if (!materials.ok()) {
+      return materials.status();
+    }
+    const hid_t m = materials->get();
+    const hsize_t count = model.materials.size();
+    std::vector<std::string> names;
+    std::vector<double> young, poisson, density, damping;
+    for (const MaterialModel& material : model.materials) {
+      names.push_back(material.name);
+      young.push_back(material.young_modulus);
+      poisson.push_back(material.poisson_ratio);
+      density.push_back(material.density);
+      damping.push_back(material.damping_ratio);
+    }
+    LDEM_WRITER_RETURN_IF_ERROR(write_strings(m, "name", names, false));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(m, "young_modulus", young.data(), {count}, "Pa", Storage::kContiguous));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(m, "poisson_ratio", poisson.data(), {count}, "1", Storage::kContiguous));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(m, "density", density.data(), {count}, "kg/m^3", Storage::kContiguous));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(m, "damping_ratio", damping.data(), {count}, "1", Storage::kContiguous));
+  }
+
+  return create_snapshots(file, lattice.grid);
+}
+
+/// Names become HDF5 link names, so they must be one non-empty path component.
+Status check_name(const std::string& kind, const std::string& name, std::set<std::string>& seen) {
+  if (name.empty() || name == "." || name.find('/') != std::string::npos) {
+    return invalid(kind + " name '" + name + "' cannot be a group name (empty, '.' or has '/')");
+  }
+  if (!seen.insert(name).second) {
+    return invalid(kind + " name '" + name + "' is used twice");
+  }
+  return {};
+}
+
+Status check_records(const RunRecords& records) {
+  const EnergySeries& e = records.energy;
+  const std::size_t n = e.time.size();
+  if (e.kinetic.size() != n || e.elastic.size() != n || e.damping.size() != n ||
+      e.absorbed.size() != n || e.external_work.size() != n || e.residual.size() != n) {
+    return invalid("energy series have different lengths");
+  }
+  std::set<std::string> names;
+  for (const ProbeRecord& p : records.probes) {
+    LDEM_WRITER_RETURN_IF_ERROR(check_name("probe", p.name, names));
+    if (p.displacement.size() != p.time.size() || p.velocity.size() != p.time.size()) {
+      return invalid("probe " + p.name + ": displacement and velocity need one row per time");
+    }
+  }
+  names.clear();
+  for (const LineRecord& l : records.lines) {
+    LDEM_WRITER_RETURN_IF_ERROR(check_name("line", l.name, names));
+    const std::size_t rows = l.time.size() * l.nodes.size();
+    if (l.displacement.size() != rows || l.velocity.size() != rows) {
+      return invalid("line " + l.name +
+                     ": displacement and velocity need one row per time and point");
+    }
+  }
+  return {};
+}
+
+const double* flat(const std::vector<std::array<double, 3>>& rows) {
+  return rows.empty() ? nullptr : rows.front().data();
+}
+
+Status write_node_attributes(hid_t group, const RecordedNode& node) {
+  LDEM_WRITER_RETURN_IF_ERROR(string_attribute(
+      group, "node_kind", node.node.kind == NodeKind::Corner ? "corner" : "centre"));
+  LDEM_WRITER_RETURN_IF_ERROR(array_attribute(
+      group, "node_index", std::array<std::uint32_t, 3>{node.node.i, node.node.j, node.node.k}));
+  LDEM_WRITER_RETURN_IF_ERROR(vec3_attribute(group, "position", node.position));
+  return vec3_attribute(group, "requested_point", node.requested);
+}
+
+Status write_energy(hid_t file, const EnergySeries& e) {
+  Result<Handle> group = make_group(file, "energy");
+  if (!group.ok()) {
+    return group.status();
+  }
+  const std::vector<hsize_t> dims{e.time.size()};
+  const std::array<std::pair<const char*, const std::vector<double>*>, 7> series{{
+      {"time", &e.time},
+      {"kinetic", &e.kinetic},
+      {"elastic", &e.elastic},
+      {"damping", &e.damping},
+      {"absorbed", &e.absorbed},
+      {"external_work", &e.external_work},
+      {"residual", &e.residual},
+  }};
+  for (const auto& [name, values] : series) {
+    const char* units = values == &e.time ? "s" : "J";
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(group->get(), name, values->data(), dims, units, Storage::kSeries));
+  }
+  return {};
+}
+
+Status write_probes(hid_t file, const std::vector<ProbeRecord>& probes) {
+  Result<Handle> probes_group = make_group(file, "probes");
+  if (!probes_group.ok()) {
+    return probes_group.status();
+  }
+  for (const ProbeRecord& p : probes) {
+    Result<Handle> group = make_group(probes_group->get(), p.name);
+    if (!group.ok()) {
+      return group.status();
+    }
+    const hid_t g = group->get();
+    const hsize_t n = p.time.size();
+    LDEM_WRITER_RETURN_IF_ERROR(write_node_attributes(g, p.node));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(g, "time", p.time.data(), {n}, "s", Storage::kSeries));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(g, "displacement", flat(p.displacement), {n, 3}, "m", Storage::kSeries));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(g, "velocity", flat(p.velocity), {n, 3}, "m/s", Storage::kSeries));
+  }
+  return {};
+}
+
+Status write_lines(hid_t file, const std::vector<LineRecord>& lines) {
+  Result<Handle> lines_group = make_group(file, "lines");
+  if (!lines_group.ok()) {
+    return lines_group.status();
+  }
+  for (const LineRecord& l : lines) {
+    Result<Handle> group = make_group(lines_group->get(), l.name);
+    if (!group.ok()) {
+      return group.status();
+    }
+    const hid_t g = group->get();
+    const hsize_t n = l.time.size();
+    const hsize_t points = l.nodes.size();
+    std::vector<double> positions, requested;
+    std::vector<std::uint8_t> kinds;
+    std::vector<std::uint32_t> indices;
+    for (const RecordedNode& node : l.nodes) {
+      positions.insert(positions.end(), {node.position.x, node.position.y, node.position.z});
+      requested.insert(requested.end(), {node.requested.x, node.requested.y, node.requested.z});
+      kinds.push_back(static_cast<std::uint8_t>(node.node.kind));
+      indices.insert(indices.end(), {node.node.i, node.node.j, node.node.k});
+    }
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(g, "time", l.time.data(), {n}, "s", Storage::kSeries));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(g, "positions", positions.data(), {points, 3}, "m", Storage::kContiguous));
+    LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "requested_points", requested.data(), {points, 3},
+                                              "m", Storage::kContiguous));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(g, "node_kind", kinds.data(), {points}, "1", Storage::kContiguous));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(g, "node_index", indices.data(), {points, 3}, "1", Storage::kContiguous));
+    LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "displacement", flat(l.displacement),
+                                              {n, points, 3}, "m", Storage::kSeries));
+    LDEM_WRITER_RETURN_IF_ERROR(
+        write_dataset(g, "velocity", flat(l.velocity), {n, points, 3}, "m/s", Storage::kSeries));
+  }
+  return {};
+}
+
+Status write_run(hid_t file, const RunInfo& info) {
+  Result<Handle> group = make_group(file, "run");
+  if (!group.ok()) {
+    return group.status();
+  }
+  const hid_t g = group->get();
+  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "dt", info.dt));
+  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "dt_limit", info.dt_limit));
+  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "steps", info.steps));
+  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "end_time", info.end_time));
+  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "wall_seconds", info.wall_seconds));
+  LDEM_WRITER_RETURN_IF_ERROR(
+      scalar_attribute(g, "threads", static_cast<std::int32_t>(info.threads)));
+  LDEM_WRITER_RETURN_IF_ERROR(
+      scalar_attribute(g, "bar_updates_per_second", info.bar_updates_per_second));
+  LDEM_WRITER_RETURN_IF_ERROR(
+      scalar_attribute(g, "max_relative_residual", info.max_relative_residual));
+  return string_attribute(g, "geometry", info.geometry);
+}
+
+/// fsync of a file or a directory, so that its data (or the rename into it)
+/// survives a crash.
+Status fsync_path(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    return os_error("cannot open " + path.string() + " to fsync it", errno);
+  }
+  const int rc = ::fsync(fd);
+  const int error = errno;
+  ::close(fd);
+  if (rc != 0) {
+    return os_error("cannot fsync " + path.string(), error);
+  }
+  return {};
+}
+
+fs::path directory_of(const fs::path& path) {
+  return path.has_parent_path() ? path.parent_path() : fs::path(".");
+}
+
+}  // namespace
+
+Result<std::unique_ptr<ResultWriter>> ResultWriter::create(const fs::path& final_path,
+                                                           const Model& model,
+                                                           const Lattice& lattice) {
+  (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const LatticeGrid& grid = lattice.grid;
+  if (grid.nx == 0 || grid.ny == 0 || grid.nz == 0) {
+    return about(final_path, invalid("the lattice has no cells"));
+  }
+  if (model.cell_material.size() != grid.cell_count()) {
+    return about(final_path,
+                 invalid("model.cell_material has " + std::to_string(model.cell_material.size()) +
+                         " entries for " + std::to_string(grid.cell_count()) + " cells"));
+  }
+
+  // Check the directory first: the OS reason reads better than HDF5's stack.
+  const fs::path directory = directory_of(final_path);
+  std::error_code ec;
+  const fs::file_status directory_status = fs::status(directory, ec);
+  if (directory_status.type() == fs::file_type::not_found) {
+    return about(final_path, Status(StatusCode::kUnavailable,
+                                    "directory " + directory.string() + " does not exist"));
+  }
+  if (ec) {
+    return about(final_path,
+                 Status(StatusCode::kUnavailable,
+                        "directory " + directory.string() + " cannot be read: " + ec.message()));
+  }
+  if (directory_status.type() != fs::file_type::directory) {
+    return about(final_path,
+                 Status(StatusCode::kUnavailable, directory.string() + " is not a directory"));
+  }
+  if (::access(directory.c_str(), W_OK | X_OK) != 0) {
+    return about(final_path,
+                 os_error("directory " + directory.string() + " is not writable", errno));
+  }
+
+  fs::path partial_path = final_path;
+  partial_path += ".partial";
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  // Strong close: closing the file releases anything still open in it, so a
+  // failed write never keeps the file (and its space) alive.
+  if (!fapl.valid() || H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG) < 0) {
+    return about(final_path, h5_error("cannot make the file access properties"));
+  }
+  const hid_t file = H5Fcreate(partial_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+  if (file < 0) {
+    return about(final_path, h5_error("cannot create " + partial_path.string()));
+  }
+  // From here the writer owns the file: an error below removes it on return.
+  std::unique_ptr<ResultWriter> writer(
+      new ResultWriter(final_path, std::move(partial_path), file, grid));
+  Status status = write_header(file, model, lattice);
+  if (!status.ok()) {
+    return about(final_path, std::move(status));
+  }
+  return writer;
+}
+
+ResultWriter::ResultWriter(fs::path final_path, fs::path partial_path, std::int64_t file,
+                           LatticeGrid grid)
+    : final_path_(std::move(final_path)),
+      partial_path_(std::move(partial_path)),
+      file_(file),
+      grid_(grid) {}
+
+ResultWriter::~ResultWriter() {
+  close_file();
+  if (!finished_) {
+    std::error_code ec;
+    fs::remove(partial_path_, ec);
+  }
+}
+
+void ResultWriter::close_file() {
+  if (file_ >= 0) {
+    (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    (void)H5Fclose(file_);
+    file_ = -1;
+  }
+}
+
+Status ResultWriter::write_snapshot(const Snapshot& snapshot) {
+  (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (file_ < 0) {
+    return about(final_path_, Status(StatusCode::kFailedPrecondition,
+                                     "the file is closed (finished or failed)"));
+  }
+  for (const SnapshotField& field : kSnapshotFields) {
+    const std::size_t expected = 3 * (field.corner ? grid_.corner_count() : grid_.centre_count());
+    const std::size_t got = (snapshot.*field.values).size();
+    if (got != expected) {
+      return about(final_path_,
+                   invalid(std::string("snapshot ") + field.name + " has " + std::to_string(got) +
+                           " values, expected " + std::to_string(expected)));
+    }
+  }
+  const hsize_t row = snapshot_count_;
+  Status status = append_row(file_, "snapshots/time", H5T_NATIVE_DOUBLE, &snapshot.time, row, {});
+  if (status.ok()) {
+    status = append_row(file_, "snapshots/step", H5T_NATIVE_UINT64, &snapshot.step, row, {});
+  }
+  for (const SnapshotField& field : kSnapshotFields) {
+    if (!status.ok()) {
+      break;
+    }
+    status = append_row(file_, std::string("snapshots/") + field.name, H5T_NATIVE_DOUBLE,
+                        (snapshot.*field.values).data(), row, snapshot_row(grid_, field.corner));
+  }
+  if (!status.ok()) {
+    // The datasets may now differ in length: the file cannot be finished.
+    close_file();
+    return about(final_path_, std::move(status));
+  }
+  ++snapshot_count_;
+  return {};
+}
+
+Status ResultWriter::finish(const RunInfo& info, const RunRecords& records) {
+  (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (file_ < 0) {
+    return about(final_path_, Status(StatusCode::kFailedPrecondition,
+                                     "the file is closed (finished or failed)"));
+  }
+  LDEM_WRITER_RETURN_IF_ERROR(about(final_path_, check_records(records)));
+
+  Status status = write_energy(file_, records.energy);
+  if (status.ok()) {
+    status = write_probes(file_, records.probes);
+  }
+  if (status.ok()) {
+    status = write_lines(file_, records.lines);
+  }
+  if (status.ok()) {
+    status = write_run(file_, info);
+  }
+  if (!status.ok()) {
+    close_file();
+    return about(final_path_, std::move(status));
+  }
+
+  // H5Fclose flushes everything HDF5 holds; fsync then puts it on the disk
+  // before the rename can make it visible.
+  const herr_t closed = H5Fclose(file_);
+  file_ = -1;
+  if (closed < 0) {
+    return about(final_path_, h5_error("cannot close " + partial_path_.string()));
+  }
+  LDEM_WRITER_RETURN_IF_ERROR(about(final_path_, fsync_path(partial_path_)));
+  if (std::rename(partial_path_.c_str(), final_path_.c_str()) != 0) {
+    return about(final_path_, os_error("cannot rename " + partial_path_.string(), errno));
+  }
+  // The file is in place; what is left only makes the rename durable.
+  finished_ = true;
+  return about(final_path_, fsync_path(directory_of(final_path_)));
+}
+
+}  // namespace ldem
+
+#undef LDEM_WRITER_RETURN_IF_ERROR

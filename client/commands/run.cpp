@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: Apache-2.0
+// `ldemctl run SCENARIO -o FILE`: the scenario computed in this process.
+#include <csignal>
+#include <cstdio>
+#include <stop_token>
+
+#include "commands/commands.hpp"
+#include "commands/scenario_input.hpp"
+#include "exit_codes.hpp"
+#include "model/report.hpp"
+#include "render/progress_display.hpp"
+#include "run/run.hpp"
+
+namespace ldem::cli {
+namespace {
+
+struct RunOptions {
+  std::string scenario;
+  std::string output;
+  int threads = 0;
+};
+
+// Ctrl-C asks the run to stop between steps; nothing is left half-written.
+std::stop_source* g_stop = nullptr;
+extern "C" void on_interrupt(int /*signal*/) {
+  if (g_stop) g_stop->request_stop();
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, const GlobalOptions& global, int& exit_code) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario in this process (no server)");
+  cmd->footer("Example:\n  ldemctl run examples/sim1.textproto -o results/sim1.h5 --threads 2");
+  cmd->add_option("scenario", options->scenario, "Scenario file (.textproto or .json)")
+      ->required();
+  cmd->add_option("-o,--output", options->output, "Result file to write (HDF5)")->required();
+  cmd->add_option("--threads", options->threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([options, &global, &exit_code] {
+    const auto model = load_and_validate(options->scenario, global, exit_code);
+    if (!model) return;
+    const bool human = global.format != "json";
+    if (human && !global.quiet) std::fprintf(stderr, "%s", format_report(*model).c_str());
+
+    ProgressDisplay display(stderr, global.quiet || !human);
+    std::stop_source stop;
+    g_stop = &stop;
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
+    RunRequest request;
+    request.model = &*model;
+    request.output = options->output;
+    request.threads = options->threads;
+    auto outcome = run(request, display, stop.get_token());
+    display.finish();
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    g_stop = nullptr;
+    if (!outcome.ok()) {
+      print_status(outcome.status(), global);
+      exit_code = exit_code_for(outcome.status());
+      return;
+    }
+    const RunInfo& info = outcome->info;
+    if (human) {
+      if (!global.quiet) {
+        std::fprintf(stderr,
+                     "wrote %s: %llu steps of %.4g s to t = %.4g s in %.2f s (%.3g bar updates/s, "
+                     "%d threads), max energy residual %.2e of the work\n",
+                     options->output.c_str(), static_cast<unsigned long long>(info.steps), info.dt,
+                     info.end_time, info.wall_seconds, info.bar_updates_per_second, info.threads,
+                     info.max_relative_residual);
+      }
+    } else {
+      std::printf(
+          "{\"ok\": true, \"result\": %s, \"steps\": %llu, \"dt\": %.9g, \"end_time\": %.9g, "
+          "\"wall_seconds\": %.6g, \"bar_updates_per_second\": %.6g, \"threads\": %d, "
+          "\"max_relative_residual\": %.6g}\n",
+          json_quote(options->output).c_str(), static_cast<unsigned long long>(info.steps),
+          info.dt, info.end_time, info.wall_seconds, info.bar_updates_per_second, info.threads,
+          info.max_relative_residual);
+    }
+    exit_code = kExitOk;
+  });
+}
+
+}  // namespace ldem::cli

@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: Apache-2.0
+// Loading and validating a scenario file, with the problems printed for people
+// or as JSON: shared by `run` and `validate`.
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+#include "commands/commands.hpp"
+#include "common/status.hpp"
+#include "model/model.hpp"
+
+namespace ldem::cli {
+
+/// The validated model, or nullopt after printing every problem to `err`
+/// (JSON on stdout under `-o json`); `exit_code` is set on failure.
+std::optional<Model> load_and_validate(const std::filesystem::path& path,
+                                       const GlobalOptions& global, int& exit_code);
+
+/// Prints a failed status for people, or as a JSON object on stdout.
+void print_status(const Status& status, const GlobalOptions& global);
+
+/// A JSON string literal.
+std::string json_quote(std::string_view text);
+
+}  // namespace ldem::cli

@@ -1,0 +1,167 @@
+// SPDX-License-Identifier: Apache-2.0
+// Scenario file reading: protobuf's parse errors are turned into Status values
+// at once (STYLE 2.5), so nothing protobuf-specific leaves this file.
+#include "io/scenario_file.hpp"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+#include <google/protobuf/util/json_util.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+namespace ldem {
+namespace {
+
+// Collects every error the text-format parser reports; protobuf's line and
+// column are 0-based, ours 1-based.
+class CollectingErrorCollector final : public google::protobuf::io::ErrorCollector {
+ public:
+  explicit CollectingErrorCollector(std::string_view source_name) : source_name_(source_name) {}
+
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    violations_.push_back(
+        {source_name_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1),
+         message});
+  }
+
+  std::vector<FieldViolation>& violations() { return violations_; }
+
+ private:
+  std::string source_name_;
+  std::vector<FieldViolation> violations_;
+};
+
+Status parse_error(std::vector<FieldViolation> violations) {
+  std::string message = violations.front().field + ": " + violations.front().reason;
+  if (violations.size() > 1) {
+    message += " (and " + std::to_string(violations.size() - 1) + " more)";
+  }
+  return {StatusCode::kInvalidArgument, std::move(message), "SCENARIO_PARSE_ERROR",
+          std::move(violations)};
+}
+
+Result<v1::Scenario> parse_text(std::string_view text, std::string_view source_name) {
+  v1::Scenario scenario;
+  CollectingErrorCollector errors(source_name);
+  google::protobuf::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&errors);
+  parser.AllowUnknownField(false);
+  parser.AllowUnknownExtension(false);
+  const bool ok = parser.ParseFromString(std::string(text), &scenario);
+  if (!ok || !errors.violations().empty()) {
+    if (errors.violations().empty()) {
+      errors.violations().push_back({std::string(source_name), "could not parse the scenario"});
+    }
+    return parse_error(std::move(errors.violations()));
+  }
+  return scenario;
+}
+
+Result<v1::Scenario> parse_json(std::string_view text, std::string_view source_name) {
+  v1::Scenario scenario;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  const auto status = google::protobuf::util::JsonStringToMessage(
+      google::protobuf::StringPiece(text.data(), text.size()), &scenario, options);
+  if (!status.ok()) {
+    std::string what(status.message().data(), status.message().size());
+    while (!what.empty() && std::isspace(static_cast<unsigned char>(what.back()))) {
+      what.pop_back();
+    }
+    if (what.empty()) {
+      what = "could not parse the scenario";
+    }
+    return parse_error({{std::string(source_name), std::move(what)}});
+  }
+  return scenario;
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+}  // namespace
+
+Result<v1::Scenario> parse_scenario(std::string_view text, ScenarioFormat format,
+                                    std::string_view source_name) {
+  switch (format) {
+    case ScenarioFormat::TextProto:
+      return parse_text(text, source_name);
+    case ScenarioFormat::Json:
+      return parse_json(text, source_name);
+  }
+  return Status(StatusCode::kInternal, "unknown scenario format");
+}
+
+Result<ScenarioFormat> scenario_format_for(const std::filesystem::path& path) {
+  const std::string ext = lower(path.extension().string());
+  if (ext == ".textproto" || ext == ".txtpb" || ext == ".pbtxt" || ext == ".txt") {
+    return ScenarioFormat::TextProto;
+  }
+  if (ext == ".json") {
+    return ScenarioFormat::Json;
+  }
+  const std::string shown = ext.empty() ? "no extension" : "extension '" + ext + "'";
+  return Status(StatusCode::kInvalidArgument,
+                path.string() + ": " + shown +
+                    " is not a scenario format (use .textproto, .txtpb, .pbtxt, .txt or .json)",
+                "UNKNOWN_SCENARIO_FORMAT");
+}
+
+Result<v1::Scenario> load_scenario(const std::filesystem::path& path) {
+  Result<ScenarioFormat> format = scenario_format_for(path);
+  if (!format.ok()) {
+    return format.status();
+  }
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (st.type() == std::filesystem::file_type::not_found) {
+    return Status(StatusCode::kNotFound, path.string() + ": no such file");
+  }
+  if (ec) {
+    return Status(StatusCode::kUnavailable, path.string() + ": cannot read: " + ec.message());
+  }
+  if (std::filesystem::is_directory(st)) {
+    return Status(StatusCode::kUnavailable, path.string() + ": cannot read: is a directory");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return Status(StatusCode::kUnavailable,
+                  path.string() + ": cannot read: " + std::strerror(errno));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    return Status(StatusCode::kUnavailable, path.string() + ": read error");
+  }
+  return parse_scenario(text.str(), format.value(), path.string());
+}
+
+std::string to_text(const v1::Scenario& scenario) {
+  std::string out;
+  google::protobuf::TextFormat::PrintToString(scenario, &out);
+  return out;
+}
+
+std::string to_json(const v1::Scenario& scenario) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = true;
+  options.preserve_proto_field_names = true;
+  std::string out;
+  // Printing a message of a compiled-in type cannot fail.
+  (void)google::protobuf::util::MessageToJsonString(scenario, &out, options);
+  return out;
+}
+
+}  // namespace ldem

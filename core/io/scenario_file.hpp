@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: Apache-2.0
+// Scenario files: protobuf text format (.textproto) and protobuf's JSON mapping
+// (SPEC 5). Parse errors become Status values naming the file, line and column.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "common/status.hpp"
+#include "ldem/v1/scenario.pb.h"
+
+namespace ldem {
+
+enum class ScenarioFormat { TextProto, Json };
+
+/// Parses a scenario from `text`. `source_name` (a file name, "<stdin>", ...)
+/// prefixes every error. Unknown fields are errors in both formats.
+///
+/// Text format: a syntax error gives kInvalidArgument whose message is
+/// `<source_name>:<line>:<column>: <what>` (1-based) for the first error, and
+/// one FieldViolation per error the parser reported, with field
+/// `<source_name>:<line>:<column>` and the parser's text as reason.
+/// JSON: kInvalidArgument whose message is `<source_name>: <parser's text>`,
+/// with one FieldViolation (field `<source_name>`).
+/// Only syntax and schema are checked here; validate() checks the values.
+Result<v1::Scenario> parse_scenario(std::string_view text, ScenarioFormat format,
+                                    std::string_view source_name);
+
+/// The format a file name's extension selects: .textproto, .txtpb, .pbtxt and
+/// .txt are text format, .json is JSON (case-insensitive); anything else is
+/// kInvalidArgument naming the extension.
+Result<ScenarioFormat> scenario_format_for(const std::filesystem::path& path);
+
+/// Reads and parses a scenario file, the format from its extension
+/// (scenario_format_for). A file that does not exist gives kNotFound, one that
+/// cannot be read (a directory, no permission, an I/O error) kUnavailable;
+/// both name the path.
+Result<v1::Scenario> load_scenario(const std::filesystem::path& path);
+
+/// The scenario in canonical protobuf text format (TextFormat::PrintToString):
+/// parse_scenario(to_text(s), TextProto, ...) gives back `s`.
+std::string to_text(const v1::Scenario& scenario);
+
+/// The scenario in protobuf's JSON mapping, indented, with the proto field
+/// names (snake_case, as in the text format); parse_scenario(..., Json, ...)
+/// reads it back.
+std::string to_json(const v1::Scenario& scenario);
+
+}  // namespace ldem

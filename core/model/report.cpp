@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: Apache-2.0
+// Plain-text rendering of ModelReport; the numbers come from validate().
+#include "model/report.hpp"
+
+#include <cstdarg>
+#include <cstdio>
+
+namespace ldem {
+namespace {
+
+// printf into a std::string; the formats here are all literals.
+[[gnu::format(printf, 2, 3)]] void append(std::string& out, const char* format, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  out += buf;
+}
+
+}  // namespace
+
+std::string format_report(const Model& model) {
+  const ModelReport& r = model.report;
+  const DomainModel& d = model.domain;
+  std::string out;
+  out += "scenario " + model.name + "\n";
+  append(out, "  lattice:      %u x %u x %u cells of %g m = %llu cells, %llu nodes, %llu bars\n",
+         d.nx, d.ny, d.nz, d.cell_size, static_cast<unsigned long long>(r.cells),
+         static_cast<unsigned long long>(r.nodes), static_cast<unsigned long long>(r.bars));
+  const Box box = d.box();
+  append(out, "  domain:       x %g..%g m, y %g..%g m, z %g..%g m\n", box.min.x, box.max.x,
+         box.min.y, box.max.y, box.min.z, box.max.z);
+  append(out, "  memory:       %.1f MiB (estimate of the run's lattice and state)\n",
+         static_cast<double>(r.memory_estimate_bytes) / (1024.0 * 1024.0));
+  if (model.fixed_dt) {
+    append(out, "  time step:    dt = %.4e s (fixed), stability limit %.4e s (%.0f%% of it)\n",
+           r.dt, r.dt_limit, r.dt_limit > 0 ? 100 * r.dt / r.dt_limit : 0.0);
+  } else {
+    append(out, "  time step:    dt = %.4e s = %g x the stability limit %.4e s\n", r.dt,
+           model.safety_factor, r.dt_limit);
+  }
+  append(out, "  steps:        %llu to end_time %g s\n", static_cast<unsigned long long>(r.steps),
+         model.end_time);
+  out += "  materials:\n";
+  for (std::size_t i = 0; i < model.materials.size(); ++i) {
+    const MaterialModel& m = model.materials[i];
+    append(out, "    [%zu] ", i);
+    out += m.name;
+    append(out,
+           ": E = %g Pa, nu = %g, rho = %g kg/m^3, damping ratio %g\n"
+           "        v_P = %.2f m/s, v_S = %.2f m/s, v_R = %.2f m/s\n",
+           m.young_modulus, m.poisson_ratio, m.density, m.damping_ratio, m.p_wave_speed(),
+           m.s_wave_speed(), m.rayleigh_wave_speed());
+  }
+  if (r.highest_frequency > 0) {
+    append(out, "  highest frequency: %g Hz\n", r.highest_frequency);
+    append(out, "  lambda_min:   %.3f m (slowest v_R / highest frequency)\n", r.lambda_min);
+    append(out, "  cells per wavelength: %.1f\n", r.cells_per_wavelength);
+  } else {
+    out += "  lambda_min:   not derived (no excitation with a known highest frequency)\n";
+  }
+  if (r.warnings.empty()) {
+    out += "  warnings:     none\n";
+  } else {
+    append(out, "  warnings (%zu):\n", r.warnings.size());
+    for (const std::string& w : r.warnings) {
+      out += "    - " + w + "\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace ldem

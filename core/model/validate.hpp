@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: Apache-2.0
+// Scenario -> Model: every check a scenario must pass before anything runs,
+// each problem reported with its field path (SPEC 5, STYLE 2.3).
+#pragma once
+
+#include <cstdint>
+
+#include "common/status.hpp"
+#include "ldem/v1/scenario.pb.h"
+#include "model/model.hpp"
+
+namespace ldem {
+
+/// Checks `scenario` and converts it to a Model. Pure: no I/O, no globals.
+///
+/// Every problem found is collected (validation does not stop at the first)
+/// as a FieldViolation whose `field` is the path of the offending field
+/// (`domain.cell_size`, `materials[1].poisson_ratio`,
+/// `excitations[0].time_function.sine_burst.end_time`, `outputs.probes[2].point`)
+/// and whose `reason` says what is wrong and shows the value
+/// (`must be > 0, got -0.5`). Any problem gives Status::invalid_argument with
+/// all of them.
+///
+/// The checks that need the assembled lattice (the stability limit against
+/// `time.fixed_dt`, prescribed displacements on held DOFs, a model where
+/// nothing can move) run only when every other check passed.
+///
+/// On success the Model holds the scenario in plain SI structs:
+/// `cell_material` filled from the regions (later regions win, ground
+/// elsewhere), damping ratios as true ratios at f_p (halved under
+/// DAMPING_CONVENTION_PAPER_EQ6, SPEC 4), defaults applied
+/// (safety_factor 0.9, energy_interval end_time / 1000, release_time the time
+/// function's end), snapshot times sorted, `scenario_text` the canonical text
+/// format, and `report` the derived counts, memory estimate, dt limit, dt,
+/// steps, lambda_min, cells per wavelength and warnings.
+///
+/// Cost: assembles the lattice and runs the stability estimate once, so time
+/// and memory grow with the model (about a run's state size).
+Result<Model> validate(const v1::Scenario& scenario);
+
+/// The most nodes a scenario may have (a hard cap of the lattice's 32-bit
+/// indexing, not a server limit).
+inline constexpr std::uint64_t kMaxNodes = std::uint64_t{1} << 31;
+/// The most snapshot times a scenario may request.
+inline constexpr int kMaxSnapshots = 1000;
+/// Below this many cells per shortest wavelength a warning is given
+/// (Aberg's rule, used in the paper).
+inline constexpr double kMinCellsPerWavelength = 8;
+
+}  // namespace ldem

@@ -37,6 +37,7 @@ endif()
 add_subdirectory(proto)
 add_subdirectory(core)
 add_subdirectory(client)
+add_subdirectory(bench)
 
 if(LDEM_BUILD_TESTS)
   enable_testing()

@@ -25,32 +25,25 @@ struct Row {
 // from A to B. Nonlinear: the axial force k (l - L0) along the current bar,
 // with l^2 - L0^2 = 2 X.du + du.du so that small strains keep their digits.
 template <bool kNonlinear, int SX, int SY, int SZ>
-inline void add_bar_ends(std::size_t n, double h, double l0, double k_reference,
-                         const float* __restrict k, Row a, Row b, double* __restrict fx,
-                         double* __restrict fy, double* __restrict fz) {
+inline void add_bar_end(double kb, double h, double l0, double inv_l0_sq, double ax, double ay,
+                        double az,
+                        double bx, double by, double bz, double& fx, double& fy, double& fz) {
   const double x0 = SX * h, x1 = SY * h, x2 = SZ * h;
-  const double inv_l0_sq = 1.0 / (l0 * l0);
-#pragma omp simd
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dux = b.x[i] - a.x[i];
-    const double duy = b.y[i] - a.y[i];
-    const double duz = b.z[i] - a.z[i];
-    const double kb = k_reference * static_cast<double>(k[i]);
-    if constexpr (kNonlinear) {
-      const double dx = x0 + dux, dy = x1 + duy, dz = x2 + duz;
-      const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double stretch =
-          2.0 * (x0 * dux + x1 * duy + x2 * duz) + (dux * dux + duy * duy + duz * duz);
-      const double s = kb * stretch / ((l + l0) * l);
-      fx[i] += s * dx;
-      fy[i] += s * dy;
-      fz[i] += s * dz;
-    } else {
-      const double s = kb * (x0 * dux + x1 * duy + x2 * duz) * inv_l0_sq;
-      fx[i] += s * x0;
-      fy[i] += s * x1;
-      fz[i] += s * x2;
-    }
+  const double dux = bx - ax, duy = by - ay, duz = bz - az;
+  if constexpr (kNonlinear) {
+    const double dx = x0 + dux, dy = x1 + duy, dz = x2 + duz;
+    const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double stretch =
+        2.0 * (x0 * dux + x1 * duy + x2 * duz) + (dux * dux + duy * duy + duz * duz);
+    const double s = kb * stretch / ((l + l0) * l);
+    fx += s * dx;
+    fy += s * dy;
+    fz += s * dz;
+  } else {
+    const double s = kb * (x0 * dux + x1 * duy + x2 * duz) * inv_l0_sq;
+    fx += s * x0;
+    fy += s * x1;
+    fz += s * x2;
   }
 }
 
@@ -106,70 +99,72 @@ class RowAccess {
 
 Row shift(Row r, long offset) { return {r.x + offset, r.y + offset, r.z + offset}; }
 
-// Adds diagonal bar ends, unrolled over the 8 directions at compile time.
-template <bool kNL, int D>
-inline void add_corner_diagonal(const Lattice& lat, const RowAccess& rows, long j, long k,
-                                std::size_t n, Row self, double* fx, double* fy, double* fz) {
-  constexpr int ox = D & 1, oy = (D >> 1) & 1, oz = (D >> 2) & 1;
-  const double h = 0.5 * lat.cell_size;
-  const double l0 = std::sqrt(3.0) * h;
-  // Corner (i,j,k) is end `D` of the diagonal starting at centre (i-ox, j-oy, k-oz);
-  // from the corner, the bar points to the centre: (1 - 2 o) h per axis.
-  const float* kd = rows.centre_stiffness(kDiagonal0 + D, j - oy, k - oz) + 1 - ox;
-  const Row b = shift(rows.centre(j - oy, k - oz), 1 - ox);
-  add_bar_ends<kNL, 1 - 2 * ox, 1 - 2 * oy, 1 - 2 * oz>(
-      n, h, l0, lat.reference_stiffness[kDiagonal0 + D], kd, self, b, fx, fy, fz);
+// One bar family seen from a row of nodes: element i of `k` and of `b` belong
+// to the bar of node i and its other end.
+struct Ends {
+  const float* k;
+  Row b;
+  double k_reference;
+};
+
+template <bool kNL, int SX, int SY, int SZ>
+inline void add_end(const Ends& e, std::size_t i, double h, double l0, double ax, double ay,
+                    double az, double& fx, double& fy, double& fz) {
+  add_bar_end<kNL, SX, SY, SZ>(e.k_reference * static_cast<double>(e.k[i]), h, l0,
+                               1.0 / (l0 * l0), ax, ay, az, e.b.x[i], e.b.y[i], e.b.z[i], fx, fy,
+                               fz);
 }
 
-template <bool kNL, int D>
-inline void add_centre_diagonal(const Lattice& lat, const RowAccess& rows, long j, long k,
-                                std::size_t n, Row self, double* fx, double* fy, double* fz) {
-  constexpr int ox = D & 1, oy = (D >> 1) & 1, oz = (D >> 2) & 1;
-  const double h = 0.5 * lat.cell_size;
-  const double l0 = std::sqrt(3.0) * h;
-  const float* kd = rows.centre_stiffness(kDiagonal0 + D, j, k) + 1;
-  const Row b = shift(rows.corner(j + oy, k + oz), 1 + ox);
-  add_bar_ends<kNL, 2 * ox - 1, 2 * oy - 1, 2 * oz - 1>(
-      n, h, l0, lat.reference_stiffness[kDiagonal0 + D], kd, self, b, fx, fy, fz);
-}
-
-template <bool kNL, int... D>
-inline void add_corner_diagonals(std::integer_sequence<int, D...>, const Lattice& lat,
-                                 const RowAccess& rows, long j, long k, std::size_t n, Row self,
-                                 double* fx, double* fy, double* fz) {
-  (add_corner_diagonal<kNL, D>(lat, rows, j, k, n, self, fx, fy, fz), ...);
-}
-template <bool kNL, int... D>
-inline void add_centre_diagonals(std::integer_sequence<int, D...>, const Lattice& lat,
-                                 const RowAccess& rows, long j, long k, std::size_t n, Row self,
-                                 double* fx, double* fy, double* fz) {
-  (add_centre_diagonal<kNL, D>(lat, rows, j, k, n, self, fx, fy, fz), ...);
-}
-
-// Forces on the nx + 1 corner nodes of row (j, k), into f[0..nx].
+// Forces on the nx + 1 corner nodes of row (j, k), into f[0..nx], in one
+// fused pass: the 14 bar ends of each node accumulate in registers.
 template <bool kNL>
 void gather_corner_row(const Lattice& lat, const RowAccess& rows, long j, long k, double* fx,
                        double* fy, double* fz) {
   const std::size_t n = lat.grid.nx + 1;
-  const double h = 0.5 * lat.cell_size, l = lat.cell_size;
-  for (std::size_t i = 0; i < n; ++i) fx[i] = fy[i] = fz[i] = 0.0;
+  const double h = 0.5 * lat.cell_size, l = lat.cell_size, ld = std::sqrt(3.0) * h;
+  const auto& ref = lat.reference_stiffness;
   const Row row = rows.corner(j, k);
   const Row self = shift(row, 1);
-  const auto& ref = lat.reference_stiffness;
   // Edge bars: +x (own slot), -x (slot of i-1); +y, -y; +z, -z.
   const float* kx = rows.corner_stiffness(kEdgeX, j, k);
-  add_bar_ends<kNL, 2, 0, 0>(n, h, l, ref[kEdgeX], kx + 1, self, shift(row, 2), fx, fy, fz);
-  add_bar_ends<kNL, -2, 0, 0>(n, h, l, ref[kEdgeX], kx, self, row, fx, fy, fz);
-  add_bar_ends<kNL, 0, 2, 0>(n, h, l, ref[kEdgeY], rows.corner_stiffness(kEdgeY, j, k) + 1, self,
-                             shift(rows.corner(j + 1, k), 1), fx, fy, fz);
-  add_bar_ends<kNL, 0, -2, 0>(n, h, l, ref[kEdgeY], rows.corner_stiffness(kEdgeY, j - 1, k) + 1,
-                              self, shift(rows.corner(j - 1, k), 1), fx, fy, fz);
-  add_bar_ends<kNL, 0, 0, 2>(n, h, l, ref[kEdgeZ], rows.corner_stiffness(kEdgeZ, j, k) + 1, self,
-                             shift(rows.corner(j, k + 1), 1), fx, fy, fz);
-  add_bar_ends<kNL, 0, 0, -2>(n, h, l, ref[kEdgeZ], rows.corner_stiffness(kEdgeZ, j, k - 1) + 1,
-                              self, shift(rows.corner(j, k - 1), 1), fx, fy, fz);
-  add_corner_diagonals<kNL>(std::make_integer_sequence<int, 8>{}, lat, rows, j, k, n, self, fx, fy,
-                            fz);
+  const Ends e[6] = {
+      {kx + 1, shift(row, 2), ref[kEdgeX]},
+      {kx, row, ref[kEdgeX]},
+      {rows.corner_stiffness(kEdgeY, j, k) + 1, shift(rows.corner(j + 1, k), 1), ref[kEdgeY]},
+      {rows.corner_stiffness(kEdgeY, j - 1, k) + 1, shift(rows.corner(j - 1, k), 1), ref[kEdgeY]},
+      {rows.corner_stiffness(kEdgeZ, j, k) + 1, shift(rows.corner(j, k + 1), 1), ref[kEdgeZ]},
+      {rows.corner_stiffness(kEdgeZ, j, k - 1) + 1, shift(rows.corner(j, k - 1), 1), ref[kEdgeZ]},
+  };
+  // Corner (i,j,k) is end D of the diagonal from centre (i-ox, j-oy, k-oz);
+  // from the corner the bar points to that centre: (1 - 2 o) h per axis.
+  Ends d[8];
+  for (int D = 0; D < 8; ++D) {
+    const int ox = D & 1, oy = (D >> 1) & 1, oz = (D >> 2) & 1;
+    d[D] = {rows.centre_stiffness(kDiagonal0 + D, j - oy, k - oz) + 1 - ox,
+            shift(rows.centre(j - oy, k - oz), 1 - ox), ref[kDiagonal0 + D]};
+  }
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ax = self.x[i], ay = self.y[i], az = self.z[i];
+    double gx = 0, gy = 0, gz = 0;
+    add_end<kNL, 2, 0, 0>(e[0], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, -2, 0, 0>(e[1], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 0, 2, 0>(e[2], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 0, -2, 0>(e[3], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 0, 0, 2>(e[4], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 0, 0, -2>(e[5], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 1, 1, 1>(d[0], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, -1, 1, 1>(d[1], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 1, -1, 1>(d[2], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, -1, -1, 1>(d[3], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 1, 1, -1>(d[4], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, -1, 1, -1>(d[5], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 1, -1, -1>(d[6], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, -1, -1, -1>(d[7], i, h, ld, ax, ay, az, gx, gy, gz);
+    fx[i] = gx;
+    fy[i] = gy;
+    fz[i] = gz;
+  }
 }
 
 // Forces on the nx centre nodes of row (j, k), into f[0..nx-1].
@@ -177,24 +172,50 @@ template <bool kNL>
 void gather_centre_row(const Lattice& lat, const RowAccess& rows, long j, long k, double* fx,
                        double* fy, double* fz) {
   const std::size_t n = lat.grid.nx;
-  const double h = 0.5 * lat.cell_size, l = lat.cell_size;
-  for (std::size_t i = 0; i < n; ++i) fx[i] = fy[i] = fz[i] = 0.0;
+  const double h = 0.5 * lat.cell_size, l = lat.cell_size, ld = std::sqrt(3.0) * h;
+  const auto& ref = lat.reference_stiffness;
   const Row row = rows.centre(j, k);
   const Row self = shift(row, 1);
-  const auto& ref = lat.reference_stiffness;
-  add_centre_diagonals<kNL>(std::make_integer_sequence<int, 8>{}, lat, rows, j, k, n, self, fx, fy,
-                            fz);
+  // Diagonal D from centre (i,j,k) to corner (i+ox, j+oy, k+oz): (2 o - 1) h.
+  Ends d[8];
+  for (int D = 0; D < 8; ++D) {
+    const int ox = D & 1, oy = (D >> 1) & 1, oz = (D >> 2) & 1;
+    d[D] = {rows.centre_stiffness(kDiagonal0 + D, j, k) + 1,
+            shift(rows.corner(j + oy, k + oz), 1 + ox), ref[kDiagonal0 + D]};
+  }
   const float* kx = rows.centre_stiffness(kCentreX, j, k);
-  add_bar_ends<kNL, 2, 0, 0>(n, h, l, ref[kCentreX], kx + 1, self, shift(row, 2), fx, fy, fz);
-  add_bar_ends<kNL, -2, 0, 0>(n, h, l, ref[kCentreX], kx, self, row, fx, fy, fz);
-  add_bar_ends<kNL, 0, 2, 0>(n, h, l, ref[kCentreY], rows.centre_stiffness(kCentreY, j, k) + 1,
-                             self, shift(rows.centre(j + 1, k), 1), fx, fy, fz);
-  add_bar_ends<kNL, 0, -2, 0>(n, h, l, ref[kCentreY], rows.centre_stiffness(kCentreY, j - 1, k) + 1,
-                              self, shift(rows.centre(j - 1, k), 1), fx, fy, fz);
-  add_bar_ends<kNL, 0, 0, 2>(n, h, l, ref[kCentreZ], rows.centre_stiffness(kCentreZ, j, k) + 1,
-                             self, shift(rows.centre(j, k + 1), 1), fx, fy, fz);
-  add_bar_ends<kNL, 0, 0, -2>(n, h, l, ref[kCentreZ], rows.centre_stiffness(kCentreZ, j, k - 1) + 1,
-                              self, shift(rows.centre(j, k - 1), 1), fx, fy, fz);
+  const Ends e[6] = {
+      {kx + 1, shift(row, 2), ref[kCentreX]},
+      {kx, row, ref[kCentreX]},
+      {rows.centre_stiffness(kCentreY, j, k) + 1, shift(rows.centre(j + 1, k), 1), ref[kCentreY]},
+      {rows.centre_stiffness(kCentreY, j - 1, k) + 1, shift(rows.centre(j - 1, k), 1),
+       ref[kCentreY]},
+      {rows.centre_stiffness(kCentreZ, j, k) + 1, shift(rows.centre(j, k + 1), 1), ref[kCentreZ]},
+      {rows.centre_stiffness(kCentreZ, j, k - 1) + 1, shift(rows.centre(j, k - 1), 1),
+       ref[kCentreZ]},
+  };
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ax = self.x[i], ay = self.y[i], az = self.z[i];
+    double gx = 0, gy = 0, gz = 0;
+    add_end<kNL, -1, -1, -1>(d[0], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 1, -1, -1>(d[1], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, -1, 1, -1>(d[2], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 1, 1, -1>(d[3], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, -1, -1, 1>(d[4], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 1, -1, 1>(d[5], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, -1, 1, 1>(d[6], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 1, 1, 1>(d[7], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 2, 0, 0>(e[0], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, -2, 0, 0>(e[1], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 0, 2, 0>(e[2], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 0, -2, 0>(e[3], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 0, 0, 2>(e[4], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, 0, 0, -2>(e[5], i, h, l, ax, ay, az, gx, gy, gz);
+    fx[i] = gx;
+    fy[i] = gy;
+    fz[i] = gz;
+  }
 }
 
 // v^{n+1/2} = a v + b F, u^{n+1} = u + dt v^{n+1/2}; returns sum c dt vbar^2.
@@ -354,8 +375,9 @@ double family_energy(const Lattice& lat, int family, const State& state, bool mi
                             1 + ei;
     const float* k_bar = lat.stiffness[family].data() + start;
     double sum = 0.0;
+    // Slots without a bar have zero stiffness and finite (ghost) displacements.
+#pragma omp simd reduction(+ : sum)
     for (std::size_t i = 0; i < n; ++i) {
-      if (k_bar[i] == 0.0f) continue;
       const double e_u = elongation<kNL>(x.x, x.y, x.z, l0, to.u[0][end + i] - from.u[0][start + i],
                                          to.u[1][end + i] - from.u[1][start + i],
                                          to.u[2][end + i] - from.u[2][start + i]);

@@ -1,0 +1,229 @@
+// SPDX-License-Identifier: Apache-2.0
+// Sample runs:
+//   build/release/bench/ldem_bench             # table of every figure
+//   build/release/bench/ldem_bench --json      # one JSON array of records
+//   build/release/bench/ldem_bench --quick     # tiny lattices (the CI smoke run)
+//
+// Description: the speed of the LDEM time loop in bar updates per second
+// (bars x steps / wall seconds) and the memory in bytes per node (peak
+// resident set / nodes), for the Simulation 1 lattice, a lattice 10x larger,
+// and four sizes from 1e4 to 1e7 nodes; and Simulation 1 end to end through
+// the run interface. Each measurement runs in its own child process, so that
+// its peak resident set is its own: warm-up steps, then repetitions, median.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/scenario_file.hpp"
+#include "model/validate.hpp"
+#include "run/run.hpp"
+#include "solver/simulation.hpp"
+#include "solver/stable_step.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using ldem::Model;
+
+struct Case {
+  std::string lattice;  // sim1, sim1x10, size-N
+  std::uint32_t nx, ny, nz;
+  std::string variant;  // elastic-nonlinear, elastic-linear, e2e-stable-dt, e2e-paper-dt
+  int threads;
+  int steps;
+};
+
+double peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) * 1024.0;
+}
+
+// Simulation 1's faces on a box of the given cells (L = 0.5 m, dense sand).
+Model sim1_like(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz, bool linear) {
+  Model m;
+  m.name = "bench";
+  m.domain = {{0, 0, 0}, nx, ny, nz, 0.5};
+  m.materials.push_back({"ground", 0.33e9, 0.25, 1750, 0.0});
+  m.cell_material.assign(std::size_t(nx) * ny * nz, 0);
+  using ldem::BoundaryKind;
+  m.faces = {BoundaryKind::Symmetry, BoundaryKind::Absorbing, BoundaryKind::Symmetry,
+             BoundaryKind::Symmetry, BoundaryKind::Absorbing, BoundaryKind::Free};
+  m.geometry = linear ? ldem::Geometry::Linearised : ldem::Geometry::Nonlinear;
+  m.excitations.push_back({"source", 0.002, ldem::TimeFunction(ldem::SineBurst{50, 0.02, 0.12}),
+                           ldem::PrescribedDisplacementTarget{{0.25, 0.25, nz * 0.5 - 0.25},
+                                                              ldem::Axis::Z, 0.12}});
+  const ldem::LatticeGrid g(nx, ny, nz);
+  m.report.nodes = g.node_count();
+  m.report.bars = g.bar_count();
+  m.report.dt = 0.9 * 0.6 * 0.5 / std::sqrt(0.33e9 / 1750);  // below the limit; speed does not depend on it
+  return m;
+}
+
+// Times the step loop: median seconds per step over repetitions.
+void run_kernel_case(const Case& c) {
+  Model m = sim1_like(c.nx, c.ny, c.nz, c.variant == "elastic-linear");
+  auto sim = ldem::Simulation::create(m, {c.threads});
+  if (!sim.ok()) {
+    std::fprintf(stderr, "%s\n", sim.status().to_string().c_str());
+    std::exit(1);
+  }
+  auto& s = *sim.value();
+  for (int i = 0; i < 3; ++i) {  // warm-up
+    s.compute_step();
+    s.commit_step();
+  }
+  std::vector<double> per_step;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < c.steps; ++i) {
+      s.compute_step();
+      s.commit_step();
+    }
+    per_step.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / c.steps);
+  }
+  std::sort(per_step.begin(), per_step.end());
+  const double median = per_step[per_step.size() / 2];
+  std::printf(
+      "{\"lattice\": \"%s\", \"variant\": \"%s\", \"threads\": %d, \"nodes\": %llu, \"bars\": "
+      "%llu, \"steps\": %d, \"seconds_per_step\": %.6g, \"bar_updates_per_second\": %.6g, "
+      "\"bytes_per_node\": %.1f}\n",
+      c.lattice.c_str(), c.variant.c_str(), c.threads,
+      static_cast<unsigned long long>(m.report.nodes),
+      static_cast<unsigned long long>(m.report.bars), c.steps * 5, median,
+      double(m.report.bars) / median, peak_rss_bytes() / double(m.report.nodes));
+}
+
+// Simulation 1 end to end: load, validate, run, write the result file.
+void run_e2e_case(const Case& c) {
+  const auto t0 = Clock::now();
+  auto scenario = ldem::load_scenario(std::string(LDEM_SOURCE_DIR) + "/examples/sim1.textproto");
+  if (!scenario.ok()) std::exit(1);
+  if (c.variant == "e2e-paper-dt") scenario.value().mutable_time()->set_fixed_dt(7e-5);
+  auto model = ldem::validate(scenario.value());
+  if (!model.ok()) {
+    std::fprintf(stderr, "%s\n", model.status().to_string().c_str());
+    std::exit(1);
+  }
+  const auto t_validated = Clock::now();
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("ldem_bench_" + std::to_string(getpid()) + ".h5");
+  ldem::RunObserver quiet;
+  ldem::RunRequest request;
+  request.model = &model.value();
+  request.output = path;
+  request.threads = c.threads;
+  auto out = ldem::run(request, quiet);
+  const double total = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::filesystem::remove(path);
+  if (!out.ok()) std::exit(1);
+  const double validate_s = std::chrono::duration<double>(t_validated - t0).count();
+  std::printf(
+      "{\"lattice\": \"sim1\", \"variant\": \"%s\", \"threads\": %d, \"nodes\": %llu, \"bars\": "
+      "%llu, \"steps\": %llu, \"wall_seconds\": %.4g, \"validate_seconds\": %.4g, "
+      "\"bar_updates_per_second\": %.6g, \"bytes_per_node\": %.1f}\n",
+      c.variant.c_str(), c.threads, static_cast<unsigned long long>(model->report.nodes),
+      static_cast<unsigned long long>(model->report.bars),
+      static_cast<unsigned long long>(out->info.steps), total, validate_s,
+      double(out->info.steps) * double(model->report.bars) / total,
+      peak_rss_bytes() / double(model->report.nodes));
+}
+
+std::string run_child(const char* self, const Case& c) {
+  int fds[2];
+  if (pipe(fds) != 0) return {};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(fds[1], STDOUT_FILENO);
+    close(fds[0]);
+    const std::string dims = std::to_string(c.nx) + "," + std::to_string(c.ny) + "," +
+                             std::to_string(c.nz);
+    execl(self, self, "--case", c.lattice.c_str(), dims.c_str(), c.variant.c_str(),
+          std::to_string(c.threads).c_str(), std::to_string(c.steps).c_str(), nullptr);
+    _exit(127);
+  }
+  close(fds[1]);
+  std::string out;
+  char buf[4096];
+  ssize_t n;
+  while ((n = read(fds[0], buf, sizeof buf)) > 0) out.append(buf, std::size_t(n));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 8 && std::strcmp(argv[1], "--case") == 0) {
+    Case c;
+    c.lattice = argv[2];
+    std::sscanf(argv[3], "%u,%u,%u", &c.nx, &c.ny, &c.nz);
+    c.variant = argv[4];
+    c.threads = std::atoi(argv[5]);
+    c.steps = std::atoi(argv[6]);
+    if (c.variant.rfind("e2e", 0) == 0) {
+      run_e2e_case(c);
+    } else {
+      run_kernel_case(c);
+    }
+    return 0;
+  }
+  bool json = false, quick = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--json") == 0) json = true;
+    if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+  }
+  std::vector<Case> cases;
+  const int procs = int(sysconf(_SC_NPROCESSORS_ONLN));
+  std::vector<int> thread_counts{1};
+  if (procs > 1) thread_counts.push_back(2);
+  if (quick) {
+    for (int t : thread_counts) cases.push_back({"tiny", 20, 4, 10, "elastic-nonlinear", t, 5});
+  } else {
+    for (const char* v : {"elastic-nonlinear", "elastic-linear"}) {
+      for (int t : thread_counts) {
+        cases.push_back({"sim1", 240, 5, 48, v, t, 20});
+        cases.push_back({"sim1x10", 240, 50, 48, v, t, 3});
+      }
+    }
+    // Four sizes from ~1e4 to ~1e7 nodes, nodes ~ 2 n^3 for n^3 cells (ny = n/2).
+    for (std::uint32_t n : {20u, 46u, 100u, 216u}) {
+      cases.push_back({"size-" + std::to_string(n), n, n / 2, n, "elastic-nonlinear",
+                       thread_counts.back(), n > 150 ? 2 : 10});
+    }
+    for (const char* v : {"e2e-stable-dt", "e2e-paper-dt"}) {
+      cases.push_back({"sim1", 240, 5, 48, v, thread_counts.back(), 0});
+    }
+  }
+  std::vector<std::string> records;
+  for (const Case& c : cases) {
+    const std::string r = run_child(argv[0], c);
+    if (r.empty()) {
+      std::fprintf(stderr, "case %s %s failed\n", c.lattice.c_str(), c.variant.c_str());
+      return 1;
+    }
+    records.push_back(r);
+    if (!json) std::printf("%s\n", r.c_str());
+    std::fflush(stdout);
+  }
+  if (json) {
+    std::printf("[\n");
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      std::printf("  %s%s\n", records[i].c_str(), i + 1 < records.size() ? "," : "");
+    }
+    std::printf("]\n");
+  }
+  return 0;
+}

@@ -202,6 +202,39 @@ void add_dashpots(Lattice& lat, const Model& model) {
   }
 }
 
+// One spring per centre node of the cell layer on a symmetry face.
+void add_mirror_springs(Lattice& lat, const Model& model) {
+  const LatticeGrid& g = lat.grid;
+  const std::array<std::uint32_t, 3> n{g.nx, g.ny, g.nz};
+  for (int f = 0; f < 6; ++f) {
+    const Face face = static_cast<Face>(f);
+    if (model.boundary(face) != BoundaryKind::Symmetry) continue;
+    const int normal = face_axis(face);
+    for (std::uint32_t k = 0; k < g.nz; ++k) {
+      for (std::uint32_t j = 0; j < g.ny; ++j) {
+        for (std::uint32_t i = 0; i < g.nx; ++i) {
+          const std::array<std::uint32_t, 3> c{i, j, k};
+          if (c[normal] != (face_is_max(face) ? n[normal] - 1 : 0)) continue;
+          const MaterialModel& mat = model.materials[model.cell_material[model.cell_index(i, j, k)]];
+          const double k_bar =
+              bar_stiffness_factors(mat.poisson_ratio).longitudinal * mat.young_modulus * lat.cell_size;
+          const std::size_t slot = g.centre_slot(i, j, k);
+          if (lat.centres.fixed[normal][slot]) continue;
+          lat.mirror_springs.push_back(
+              {static_cast<std::uint32_t>(slot), static_cast<std::uint8_t>(normal), 2 * k_bar});
+        }
+      }
+    }
+  }
+  std::stable_sort(lat.mirror_springs.begin(), lat.mirror_springs.end(),
+                   [](const MirrorSpring& a, const MirrorSpring& b) { return a.slot < b.slot; });
+  lat.mirror_spring_row_begin.assign(g.centre_rows() + 1, 0);
+  for (const MirrorSpring& m : lat.mirror_springs) ++lat.mirror_spring_row_begin[m.slot / g.row_stride + 1];
+  for (std::size_t r = 0; r < g.centre_rows(); ++r) {
+    lat.mirror_spring_row_begin[r + 1] += lat.mirror_spring_row_begin[r];
+  }
+}
+
 void apply_constraints(Lattice& lat, const Model& model) {
   const LatticeGrid& g = lat.grid;
   const double tol = 1e-9 * lat.cell_size;
@@ -258,6 +291,7 @@ Lattice assemble(const Model& model) {
   apply_face_conditions(lat, model);
   apply_constraints(lat, model);
   add_dashpots(lat, model);
+  add_mirror_springs(lat, model);
   return lat;
 }
 

@@ -42,6 +42,18 @@ struct Dashpot {
   double coefficient = 0;  // N s/m
 };
 
+/// The centre bar that crosses a symmetry face: in the mirrored full body it
+/// joins a centre node to its mirror image, whose displacement is the node's
+/// own with the normal component negated. Its elongation is then exactly
+/// twice the normal displacement (also with nonlinear geometry), so in the
+/// half body it is a spring on the normal DOF: F = -stiffness u_n, with
+/// stiffness = 2 k of the bar, and half the bar's energy, stiffness u_n^2 / 2.
+struct MirrorSpring {
+  std::uint32_t slot = 0;  // centre slot
+  std::uint8_t axis = 0;   // the face's normal
+  double stiffness = 0;    // N/m
+};
+
 struct Lattice {
   LatticeGrid grid;
   Vec3 origin;
@@ -56,6 +68,10 @@ struct Lattice {
   /// N/m: the full stiffness of a bar of each family in the ground material.
   std::array<double, kBarFamilyCount> reference_stiffness{};
   std::vector<Dashpot> dashpots;
+  /// Sorted by slot; the springs of centre row r are
+  /// [mirror_spring_row_begin[r], mirror_spring_row_begin[r + 1]).
+  std::vector<MirrorSpring> mirror_springs;
+  std::vector<std::uint32_t> mirror_spring_row_begin;
 
   const NodeTable& nodes(NodeKind kind) const {
     return kind == NodeKind::Corner ? corners : centres;

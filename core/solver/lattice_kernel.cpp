@@ -216,6 +216,16 @@ void gather_centre_row(const Lattice& lat, const RowAccess& rows, long j, long k
     fy[i] = gy;
     fz[i] = gz;
   }
+  // Centre bars across symmetry faces, as springs on the normal DOF.
+  const std::size_t r = lat.grid.centre_row(j, k);
+  double* f[3] = {fx, fy, fz};
+  const double* u[3] = {self.x, self.y, self.z};
+  for (std::uint32_t m = lat.mirror_spring_row_begin[r]; m < lat.mirror_spring_row_begin[r + 1];
+       ++m) {
+    const MirrorSpring& spring = lat.mirror_springs[m];
+    const std::size_t i = spring.slot - r * lat.grid.row_stride - 1;
+    f[spring.axis][i] -= spring.stiffness * u[spring.axis][i];
+  }
 }
 
 // v^{n+1/2} = a v + b F, u^{n+1} = u + dt v^{n+1/2}; returns sum c dt vbar^2.
@@ -418,6 +428,10 @@ void internal_forces(const Lattice& lattice, const State& state, Geometry geomet
 
 double elastic_energy(const Lattice& lattice, const State& state, Geometry geometry, bool mixed) {
   double total = 0.0;
+  for (const MirrorSpring& m : lattice.mirror_springs) {
+    const double u = state.centres.u[m.axis][m.slot];
+    total += 0.5 * m.stiffness * u * (mixed ? state.centres.u_next[m.axis][m.slot] : u);
+  }
   for (int f = 0; f < kBarFamilyCount; ++f) {
     total += geometry == Geometry::Nonlinear ? family_energy<true>(lattice, f, state, mixed)
                                              : family_energy<false>(lattice, f, state, mixed);

@@ -166,7 +166,7 @@ std::string run_child(const char* self, const Case& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 8 && std::strcmp(argv[1], "--case") == 0) {
+  if (argc == 7 && std::strcmp(argv[1], "--case") == 0) {
     Case c;
     c.lattice = argv[2];
     std::sscanf(argv[3], "%u,%u,%u", &c.nx, &c.ny, &c.nz);

@@ -4,6 +4,7 @@
 // neighbour cell, rho L^3 / 2 of mass to its centre and rho L^3 / 16 to each
 // corner. Boundary conditions become DOF masks and face dashpots.
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <numbers>
 
@@ -163,8 +164,8 @@ void apply_face_conditions(Lattice& lat, const Model& model) {
 void add_dashpots(Lattice& lat, const Model& model) {
   const LatticeGrid& g = lat.grid;
   const double quarter_area = lat.cell_size * lat.cell_size / 4;
-  std::vector<double> coefficient[3];
-  for (auto& c : coefficient) c.assign(g.corner_slots(), 0.0);
+  // Keyed by (slot, axis): only face nodes, so no array over the whole grid.
+  std::map<std::pair<std::uint32_t, int>, double> coefficient;
   const std::array<std::uint32_t, 3> n{g.nx, g.ny, g.nz};
   for (int f = 0; f < 6; ++f) {
     const Face face = static_cast<Face>(f);
@@ -186,18 +187,16 @@ void add_dashpots(Lattice& lat, const Model& model) {
           node[normal] = face_is_max(face) ? n[normal] : 0;
           node[u] += o & 1;
           node[w] += (o >> 1) & 1;
-          const std::size_t s = g.corner_slot(node[0], node[1], node[2]);
-          for (int axis = 0; axis < 3; ++axis) coefficient[axis][s] += axis == normal ? cp : cs;
+          const auto s = static_cast<std::uint32_t>(g.corner_slot(node[0], node[1], node[2]));
+          for (int axis = 0; axis < 3; ++axis) coefficient[{s, axis}] += axis == normal ? cp : cs;
         }
       }
     }
   }
-  for (std::size_t s = 0; s < g.corner_slots(); ++s) {
-    for (int axis = 0; axis < 3; ++axis) {
-      if (coefficient[axis][s] > 0 && !lat.corners.fixed[axis][s]) {
-        lat.dashpots.push_back({static_cast<std::uint32_t>(s), static_cast<std::uint8_t>(axis),
-                                coefficient[axis][s]});
-      }
+  for (const auto& [key, c] : coefficient) {
+    const auto [slot, axis] = key;
+    if (!lat.corners.fixed[axis][slot]) {
+      lat.dashpots.push_back({slot, static_cast<std::uint8_t>(axis), c});
     }
   }
 }

@@ -16,30 +16,27 @@
 namespace ldem {
 namespace {
 
-void set_up_coefficients(const NodeTable& table, const std::vector<Dashpot>& dashpots,
-                         bool with_dashpots, double dt, NodeCoefficients& c) {
+void set_up_coefficients(const NodeTable& table, const std::vector<Dashpot>& dashpots, double dt,
+                         NodeCoefficients& c) {
   const std::size_t slots = table.mass.size();
-  std::array<std::vector<double>, 3> dashpot_c;
-  for (auto& d : dashpot_c) d.assign(slots, 0.0);
-  if (with_dashpots) {
-    for (const Dashpot& d : dashpots) dashpot_c[d.axis][d.slot] += d.coefficient;
-  }
   c.damping_dt.assign(slots, 0.0);
   for (int a = 0; a < 3; ++a) {
     c.a[a].assign(slots, 0.0);
     c.b[a].assign(slots, 0.0);
   }
-  for (std::size_t s = 0; s < slots; ++s) {
+  auto set = [&](std::size_t s, int axis, double damping) {
     const double m = table.mass[s];
-    if (m <= 0) continue;  // ghost slot
+    if (m <= 0 || table.fixed[axis][s]) return;  // a ghost slot or a held DOF stays a = b = 0
+    const double half_c_dt = 0.5 * dt * damping;
+    c.a[axis][s] = (m - half_c_dt) / (m + half_c_dt);
+    c.b[axis][s] = dt / (m + half_c_dt);
+  };
+  for (std::size_t s = 0; s < slots; ++s) {
     c.damping_dt[s] = table.damping[s] * dt;
-    for (int a = 0; a < 3; ++a) {
-      if (table.fixed[a][s]) continue;
-      const double half_c_dt = 0.5 * dt * (table.damping[s] + dashpot_c[a][s]);
-      c.a[a][s] = (m - half_c_dt) / (m + half_c_dt);
-      c.b[a][s] = dt / (m + half_c_dt);
-    }
+    for (int axis = 0; axis < 3; ++axis) set(s, axis, table.damping[s]);
   }
+  // Each (slot, axis) has at most one dashpot (assemble sums them).
+  for (const Dashpot& d : dashpots) set(d.slot, d.axis, table.damping[d.slot] + d.coefficient);
 }
 
 }  // namespace
@@ -58,9 +55,9 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const Model& model,
   const LatticeGrid& g = sim->lattice_.grid;
   sim->state_.corners.resize(g.corner_slots());
   sim->state_.centres.resize(g.centre_slots());
-  set_up_coefficients(sim->lattice_.corners, sim->lattice_.dashpots, true, sim->dt_,
+  set_up_coefficients(sim->lattice_.corners, sim->lattice_.dashpots, sim->dt_,
                       sim->corner_coefficients_);
-  set_up_coefficients(sim->lattice_.centres, {}, false, sim->dt_, sim->centre_coefficients_);
+  set_up_coefficients(sim->lattice_.centres, {}, sim->dt_, sim->centre_coefficients_);
   sim->loads_ = build_nodal_loads(model, sim->lattice_);
   sim->forced_v_old_.resize(sim->loads_.forced.size());
   sim->prescribed_v_old_.resize(sim->loads_.prescribed.size());

@@ -34,12 +34,15 @@ elseif(LDEM_SANITIZE STREQUAL "thread")
   add_link_options(-fsanitize=thread)
 endif()
 
+if(LDEM_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(proto)
 add_subdirectory(core)
 add_subdirectory(client)
 add_subdirectory(bench)
 
 if(LDEM_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()

@@ -2,3 +2,6 @@
 add_executable(ldem_bench ldem_bench.cpp)
 target_link_libraries(ldem_bench PRIVATE ldem_core)
 target_compile_definitions(ldem_bench PRIVATE LDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The smoke run on a tiny lattice, so that the benchmark never rots (no timing is checked).
+add_test(NAME bench_smoke COMMAND ldem_bench --quick --json)
+set_tests_properties(bench_smoke PROPERTIES LABELS "unit;bench")

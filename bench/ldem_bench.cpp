@@ -59,13 +59,14 @@ Model sim1_like(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz, bool linea
   m.faces = {BoundaryKind::Symmetry, BoundaryKind::Absorbing, BoundaryKind::Symmetry,
              BoundaryKind::Symmetry, BoundaryKind::Absorbing, BoundaryKind::Free};
   m.geometry = linear ? ldem::Geometry::Linearised : ldem::Geometry::Nonlinear;
-  m.excitations.push_back({"source", 0.002, ldem::TimeFunction(ldem::SineBurst{50, 0.02, 0.12}),
-                           ldem::PrescribedDisplacementTarget{{0.25, 0.25, nz * 0.5 - 0.25},
-                                                              ldem::Axis::Z, 0.12}});
+  m.excitations.push_back(
+      {"source", 0.002, ldem::TimeFunction(ldem::SineBurst{50, 0.02, 0.12}),
+       ldem::PrescribedDisplacementTarget{{0.25, 0.25, nz * 0.5 - 0.25}, ldem::Axis::Z, 0.12}});
   const ldem::LatticeGrid g(nx, ny, nz);
   m.report.nodes = g.node_count();
   m.report.bars = g.bar_count();
-  m.report.dt = 0.9 * 0.6 * 0.5 / std::sqrt(0.33e9 / 1750);  // below the limit; speed does not depend on it
+  m.report.dt =
+      0.9 * 0.6 * 0.5 / std::sqrt(0.33e9 / 1750);  // below the limit; speed does not depend on it
   return m;
 }
 
@@ -115,8 +116,8 @@ void run_e2e_case(const Case& c) {
     std::exit(1);
   }
   const auto t_validated = Clock::now();
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("ldem_bench_" + std::to_string(getpid()) + ".h5");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("ldem_bench_" + std::to_string(getpid()) + ".h5");
   ldem::RunObserver quiet;
   ldem::RunRequest request;
   request.model = &model.value();
@@ -145,8 +146,8 @@ std::string run_child(const char* self, const Case& c) {
   if (pid == 0) {
     dup2(fds[1], STDOUT_FILENO);
     close(fds[0]);
-    const std::string dims = std::to_string(c.nx) + "," + std::to_string(c.ny) + "," +
-                             std::to_string(c.nz);
+    const std::string dims =
+        std::to_string(c.nx) + "," + std::to_string(c.ny) + "," + std::to_string(c.nz);
     execl(self, self, "--case", c.lattice.c_str(), dims.c_str(), c.variant.c_str(),
           std::to_string(c.threads).c_str(), std::to_string(c.steps).c_str(), nullptr);
     _exit(127);

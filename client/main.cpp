@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // ldemctl: the command line of ldem. Parses, dispatches, maps outcomes to
 // the documented exit codes; the commands live in commands/.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "commands/commands.hpp"
 #include "exit_codes.hpp"

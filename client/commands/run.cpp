@@ -32,8 +32,7 @@ void add_run_command(CLI::App& app, const GlobalOptions& global, int& exit_code)
   auto options = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario in this process (no server)");
   cmd->footer("Example:\n  ldemctl run examples/sim1.textproto -o results/sim1.h5 --threads 2");
-  cmd->add_option("scenario", options->scenario, "Scenario file (.textproto or .json)")
-      ->required();
+  cmd->add_option("scenario", options->scenario, "Scenario file (.textproto or .json)")->required();
   cmd->add_option("-o,--output", options->output, "Result file to write (HDF5)")->required();
   cmd->add_option("--threads", options->threads, "OpenMP threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
@@ -77,8 +76,8 @@ void add_run_command(CLI::App& app, const GlobalOptions& global, int& exit_code)
           "{\"ok\": true, \"result\": %s, \"steps\": %llu, \"dt\": %.9g, \"end_time\": %.9g, "
           "\"wall_seconds\": %.6g, \"bar_updates_per_second\": %.6g, \"threads\": %d, "
           "\"max_relative_residual\": %.6g}\n",
-          json_quote(options->output).c_str(), static_cast<unsigned long long>(info.steps),
-          info.dt, info.end_time, info.wall_seconds, info.bar_updates_per_second, info.threads,
+          json_quote(options->output).c_str(), static_cast<unsigned long long>(info.steps), info.dt,
+          info.end_time, info.wall_seconds, info.bar_updates_per_second, info.threads,
           info.max_relative_residual);
     }
     exit_code = kExitOk;

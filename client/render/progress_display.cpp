@@ -29,7 +29,8 @@ ProgressDisplay::ProgressDisplay(std::FILE* out, bool quiet)
 
 void ProgressDisplay::on_progress(const Progress& p) {
   if (quiet_) return;
-  const double relative = std::abs(energy_.residual) / std::max(std::abs(energy_.external_work), 1e-300);
+  const double relative =
+      std::abs(energy_.residual) / std::max(std::abs(energy_.external_work), 1e-300);
   if (terminal_) {
     constexpr int kWidth = 28;
     const int filled = int(p.fraction * kWidth);

@@ -4,8 +4,8 @@
 // neighbour cell, rho L^3 / 2 of mass to its centre and rho L^3 / 16 to each
 // corner. Boundary conditions become DOF masks and face dashpots.
 #include <algorithm>
-#include <map>
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "lattice/lattice.hpp"
@@ -16,8 +16,8 @@ BarStiffnessFactors bar_stiffness_factors(double poisson_ratio) {
   BarStiffnessFactors f;
   f.delta = 9 * poisson_ratio / (4 - 8 * poisson_ratio);  // Eq. 4
   f.phi = (9 + 8 * f.delta) / (18 + 24 * f.delta);        // Eq. 3
-  f.longitudinal = f.phi;                                  // Eq. 1
-  f.diagonal = 4 * f.delta / 3 * f.phi;                    // Eq. 2
+  f.longitudinal = f.phi;                                 // Eq. 1
+  f.diagonal = 4 * f.delta / 3 * f.phi;                   // Eq. 2
   return f;
 }
 
@@ -39,8 +39,7 @@ NodeRef Lattice::nearest_node(const Vec3& p) const {
   for (int a = 0; a < 3; ++a) {
     const double s = std::clamp((p[a] - origin[a]) / cell_size, 0.0, double(cells[a]));
     *ci[a] = static_cast<std::uint32_t>(std::lround(s));
-    *zi[a] = static_cast<std::uint32_t>(
-        std::clamp(std::floor(s), 0.0, double(cells[a] - 1)));
+    *zi[a] = static_cast<std::uint32_t>(std::clamp(std::floor(s), 0.0, double(cells[a] - 1)));
   }
   auto dist2 = [&](const NodeRef& n) {
     const Vec3 q = position(n);
@@ -91,8 +90,10 @@ void add_cell(Lattice& lat, std::uint32_t i, std::uint32_t j, std::uint32_t k,
   const double l = lat.cell_size;
   const BarStiffnessFactors f = bar_stiffness_factors(mat.poisson_ratio);
   // As multiples of the reference (ground) stiffness: 1 in the ground.
-  const double k_longitudinal = f.longitudinal * mat.young_modulus * l / lat.reference_stiffness[kEdgeX];
-  const double k_diagonal = f.diagonal * mat.young_modulus * l / lat.reference_stiffness[kDiagonal0];
+  const double k_longitudinal =
+      f.longitudinal * mat.young_modulus * l / lat.reference_stiffness[kEdgeX];
+  const double k_diagonal =
+      f.diagonal * mat.young_modulus * l / lat.reference_stiffness[kDiagonal0];
 
   const std::size_t centre = g.centre_slot(i, j, k);
   for (int d = 0; d < 8; ++d) {
@@ -101,9 +102,12 @@ void add_cell(Lattice& lat, std::uint32_t i, std::uint32_t j, std::uint32_t k,
   // The 12 edges: 4 per axis, each a quarter share.
   for (std::uint32_t b = 0; b < 2; ++b) {
     for (std::uint32_t a = 0; a < 2; ++a) {
-      lat.stiffness[kEdgeX][g.corner_slot(i, j + a, k + b)] += static_cast<float>(k_longitudinal / 4);
-      lat.stiffness[kEdgeY][g.corner_slot(i + a, j, k + b)] += static_cast<float>(k_longitudinal / 4);
-      lat.stiffness[kEdgeZ][g.corner_slot(i + a, j + b, k)] += static_cast<float>(k_longitudinal / 4);
+      lat.stiffness[kEdgeX][g.corner_slot(i, j + a, k + b)] +=
+          static_cast<float>(k_longitudinal / 4);
+      lat.stiffness[kEdgeY][g.corner_slot(i + a, j, k + b)] +=
+          static_cast<float>(k_longitudinal / 4);
+      lat.stiffness[kEdgeZ][g.corner_slot(i + a, j + b, k)] +=
+          static_cast<float>(k_longitudinal / 4);
     }
   }
   // Half of each centre bar to a neighbour cell (the neighbour adds the other half).
@@ -214,9 +218,10 @@ void add_mirror_springs(Lattice& lat, const Model& model) {
         for (std::uint32_t i = 0; i < g.nx; ++i) {
           const std::array<std::uint32_t, 3> c{i, j, k};
           if (c[normal] != (face_is_max(face) ? n[normal] - 1 : 0)) continue;
-          const MaterialModel& mat = model.materials[model.cell_material[model.cell_index(i, j, k)]];
-          const double k_bar =
-              bar_stiffness_factors(mat.poisson_ratio).longitudinal * mat.young_modulus * lat.cell_size;
+          const MaterialModel& mat =
+              model.materials[model.cell_material[model.cell_index(i, j, k)]];
+          const double k_bar = bar_stiffness_factors(mat.poisson_ratio).longitudinal *
+                               mat.young_modulus * lat.cell_size;
           const std::size_t slot = g.centre_slot(i, j, k);
           if (lat.centres.fixed[normal][slot]) continue;
           lat.mirror_springs.push_back(
@@ -228,7 +233,8 @@ void add_mirror_springs(Lattice& lat, const Model& model) {
   std::stable_sort(lat.mirror_springs.begin(), lat.mirror_springs.end(),
                    [](const MirrorSpring& a, const MirrorSpring& b) { return a.slot < b.slot; });
   lat.mirror_spring_row_begin.assign(g.centre_rows() + 1, 0);
-  for (const MirrorSpring& m : lat.mirror_springs) ++lat.mirror_spring_row_begin[m.slot / g.row_stride + 1];
+  for (const MirrorSpring& m : lat.mirror_springs)
+    ++lat.mirror_spring_row_begin[m.slot / g.row_stride + 1];
   for (std::size_t r = 0; r < g.centre_rows(); ++r) {
     lat.mirror_spring_row_begin[r + 1] += lat.mirror_spring_row_begin[r];
   }

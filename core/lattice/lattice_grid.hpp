@@ -36,7 +36,9 @@ struct LatticeGrid {
   std::size_t corner_slots() const { return corner_rows() * row_stride; }
   std::size_t centre_slots() const { return centre_rows() * row_stride; }
 
-  std::size_t corner_row(std::uint32_t j, std::uint32_t k) const { return j + std::size_t{ny + 1} * k; }
+  std::size_t corner_row(std::uint32_t j, std::uint32_t k) const {
+    return j + std::size_t{ny + 1} * k;
+  }
   std::size_t centre_row(std::uint32_t j, std::uint32_t k) const { return j + std::size_t{ny} * k; }
   std::size_t corner_slot(std::uint32_t i, std::uint32_t j, std::uint32_t k) const {
     return corner_row(j, k) * row_stride + i + 1;

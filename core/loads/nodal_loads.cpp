@@ -76,8 +76,7 @@ NodalLoads build_nodal_loads(const Model& model, const Lattice& lattice) {
   }
   for (auto& [key, terms] : forces) {
     const auto [kind, slot, axis] = key;
-    loads.forced.push_back(
-        {{NodeKind(kind), slot, std::uint8_t(axis)}, std::move(terms)});
+    loads.forced.push_back({{NodeKind(kind), slot, std::uint8_t(axis)}, std::move(terms)});
   }
   return loads;
 }

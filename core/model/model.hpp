@@ -39,7 +39,7 @@ const char* face_name(Face face);
 struct DomainModel {
   Vec3 origin;
   std::uint32_t nx = 0, ny = 0, nz = 0;  // cells per axis
-  double cell_size = 0;                   // m
+  double cell_size = 0;                  // m
   Vec3 extent() const { return {nx * cell_size, ny * cell_size, nz * cell_size}; }
   Box box() const {
     const Vec3 e = extent();
@@ -54,9 +54,9 @@ struct MaterialModel {
   double density = 0;        // kg/m^3
   double damping_ratio = 0;  // true ratio at f_p (after the convention is applied)
 
-  double p_wave_speed() const;        // m/s, Eq. 14
-  double s_wave_speed() const;        // m/s, Eq. 15
-  double rayleigh_wave_speed() const; // m/s, exact root of the Rayleigh equation
+  double p_wave_speed() const;         // m/s, Eq. 14
+  double s_wave_speed() const;         // m/s, Eq. 15
+  double rayleigh_wave_speed() const;  // m/s, exact root of the Rayleigh equation
 };
 
 struct PrescribedDisplacementTarget {
@@ -125,7 +125,7 @@ struct Model {
   std::vector<MaterialModel> materials;
   /// Per cell (x fastest, then y, then z): index into `materials`.
   std::vector<std::uint16_t> cell_material;
-  std::uint16_t ground_material = 0;  // index into `materials`
+  std::uint16_t ground_material = 0;    // index into `materials`
   std::array<BoundaryKind, 6> faces{};  // indexed by Face
   double reference_frequency = 0;       // Hz: f_p
   std::vector<ExcitationModel> excitations;

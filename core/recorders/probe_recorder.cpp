@@ -51,7 +51,8 @@ Status ProbeRecorder::after_step(const Simulation& sim, bool /*last_step*/) {
     const Watched& node = watched_[w++];
     const NodeState& s = sim.state().nodes(node.kind);
     u.push_back({s.u[0][node.slot], s.u[1][node.slot], s.u[2][node.slot]});
-    v.push_back({0.5 * (node.v_old[0] + s.v[0][node.slot]), 0.5 * (node.v_old[1] + s.v[1][node.slot]),
+    v.push_back({0.5 * (node.v_old[0] + s.v[0][node.slot]),
+                 0.5 * (node.v_old[1] + s.v[1][node.slot]),
                  0.5 * (node.v_old[2] + s.v[2][node.slot])});
   };
   for (ProbeRecord& p : probes_) {

@@ -3,8 +3,8 @@
 // of the node nearest each requested point, every probe_interval.
 #pragma once
 
-#include "recorders/records.hpp"
 #include "recorders/recorder.hpp"
+#include "recorders/records.hpp"
 
 namespace ldem {
 

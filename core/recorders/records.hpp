@@ -57,15 +57,15 @@ struct Snapshot {
 
 /// Facts about the run for the result file's attributes.
 struct RunInfo {
-  double dt = 0;           // s
-  double dt_limit = 0;     // s
+  double dt = 0;        // s
+  double dt_limit = 0;  // s
   std::uint64_t steps = 0;
-  double end_time = 0;     // s: simulated time reached
+  double end_time = 0;  // s: simulated time reached
   double wall_seconds = 0;
   int threads = 1;
   double bar_updates_per_second = 0;
   double max_relative_residual = 0;  // max |residual| / max(external work so far)
-  std::string geometry;  // "nonlinear" or "linearised"
+  std::string geometry;              // "nonlinear" or "linearised"
 };
 
 struct RunRecords {

@@ -6,8 +6,8 @@
 
 namespace ldem {
 
-SnapshotRecorder::SnapshotRecorder(const std::vector<double>& times, double dt,
-                                   std::uint64_t steps, Sink sink)
+SnapshotRecorder::SnapshotRecorder(const std::vector<double>& times, double dt, std::uint64_t steps,
+                                   Sink sink)
     : sink_(std::move(sink)) {
   for (double t : times) {
     const auto n = std::uint64_t(std::max(0.0, std::ceil(t / dt - 1e-9)));

@@ -5,8 +5,8 @@
 
 #include <functional>
 
-#include "recorders/records.hpp"
 #include "recorders/recorder.hpp"
+#include "recorders/records.hpp"
 
 namespace ldem {
 

@@ -41,10 +41,9 @@ Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::st
                                               s.absorbed[i], s.external_work[i], s.residual[i]});
                         });
   ProbeRecorder probes(model, sim.lattice(), sim.dt());
-  SnapshotRecorder snapshots(model.outputs.snapshot_times, sim.dt(), steps,
-                             [&writer](const Snapshot& s) {
-                               return writer ? writer->write_snapshot(s) : Status{};
-                             });
+  SnapshotRecorder snapshots(
+      model.outputs.snapshot_times, sim.dt(), steps,
+      [&writer](const Snapshot& s) { return writer ? writer->write_snapshot(s) : Status{}; });
   Recorder* recorders[] = {&energy, &probes, &snapshots};
 
   logger->info("run {}: {} nodes, {} bars, dt = {:.4g} s, {} steps, {} threads", model.name,
@@ -63,8 +62,8 @@ Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::st
     }
     sim.commit_step();
     const auto now = Clock::now();
-    if (n + 1 == steps ||
-        std::chrono::duration<double>(now - last_progress).count() >= request.progress_interval_seconds) {
+    if (n + 1 == steps || std::chrono::duration<double>(now - last_progress).count() >=
+                              request.progress_interval_seconds) {
       last_progress = now;
       const double wall = std::chrono::duration<double>(now - loop_start).count();
       Progress p;

@@ -20,11 +20,11 @@ struct Progress {
   double fraction = 0;            // 0..1
   double steps_per_second = 0;
   double bar_updates_per_second = 0;
-  double eta_seconds = 0;         // wall-clock estimate to the end
+  double eta_seconds = 0;  // wall-clock estimate to the end
 };
 
 struct EnergySample {
-  double time = 0;  // s
+  double time = 0;                                                                              // s
   double kinetic = 0, elastic = 0, damping = 0, absorbed = 0, external_work = 0, residual = 0;  // J
 };
 
@@ -39,16 +39,16 @@ class RunObserver {
 };
 
 struct RunRequest {
-  const Model* model = nullptr;      // lent; from validate()
-  std::filesystem::path output;      // the result file; empty: keep results in memory only
-  int threads = 0;                   // 0: OpenMP's default
+  const Model* model = nullptr;  // lent; from validate()
+  std::filesystem::path output;  // the result file; empty: keep results in memory only
+  int threads = 0;               // 0: OpenMP's default
   double progress_interval_seconds = 0.5;
 };
 
 struct RunOutcome {
   RunInfo info;
-  RunRecords records;                // what the result file holds, for callers in-process
-  std::filesystem::path result_path; // empty when no file was asked for
+  RunRecords records;                 // what the result file holds, for callers in-process
+  std::filesystem::path result_path;  // empty when no file was asked for
 };
 
 /// Runs the model to its end time. The result file appears only complete;

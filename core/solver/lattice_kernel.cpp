@@ -26,8 +26,8 @@ struct Row {
 // with l^2 - L0^2 = 2 X.du + du.du so that small strains keep their digits.
 template <bool kNonlinear, int SX, int SY, int SZ>
 inline void add_bar_end(double kb, double h, double l0, double inv_l0_sq, double ax, double ay,
-                        double az,
-                        double bx, double by, double bz, double& fx, double& fy, double& fz) {
+                        double az, double bx, double by, double bz, double& fx, double& fy,
+                        double& fz) {
   const double x0 = SX * h, x1 = SY * h, x2 = SZ * h;
   const double dux = bx - ax, duy = by - ay, duz = bz - az;
   if constexpr (kNonlinear) {
@@ -110,9 +110,8 @@ struct Ends {
 template <bool kNL, int SX, int SY, int SZ>
 inline void add_end(const Ends& e, std::size_t i, double h, double l0, double ax, double ay,
                     double az, double& fx, double& fy, double& fz) {
-  add_bar_end<kNL, SX, SY, SZ>(e.k_reference * static_cast<double>(e.k[i]), h, l0,
-                               1.0 / (l0 * l0), ax, ay, az, e.b.x[i], e.b.y[i], e.b.z[i], fx, fy,
-                               fz);
+  add_bar_end<kNL, SX, SY, SZ>(e.k_reference * static_cast<double>(e.k[i]), h, l0, 1.0 / (l0 * l0),
+                               ax, ay, az, e.b.x[i], e.b.y[i], e.b.z[i], fx, fy, fz);
 }
 
 // Forces on the nx + 1 corner nodes of row (j, k), into f[0..nx], in one
@@ -326,8 +325,7 @@ double integrate_step_impl(const Lattice& lat, const NodeCoefficients& cc,
 }
 
 template <bool kNL>
-void internal_forces_impl(const Lattice& lat, const State& state, ForceField& cf,
-                          ForceField& zf) {
+void internal_forces_impl(const Lattice& lat, const State& state, ForceField& cf, ForceField& zf) {
   const LatticeGrid& g = lat.grid;
   for (int a = 0; a < 3; ++a) {
     cf[a].assign(g.corner_slots(), 0.0);
@@ -376,13 +374,12 @@ double family_energy(const Lattice& lat, int family, const State& state, bool mi
       ej += (d >> 1) & 1;
       ek += (d >> 2) & 1;
     }
-    const bool end_row_exists =
-        end_is_corner ? (ej <= long(g.ny) && ek <= long(g.nz)) : (ej < long(g.ny) && ek < long(g.nz));
+    const bool end_row_exists = end_is_corner ? (ej <= long(g.ny) && ek <= long(g.nz))
+                                              : (ej < long(g.ny) && ek < long(g.nz));
     if (!end_row_exists) continue;
     const std::size_t start = std::size_t(r) * g.row_stride + 1;
-    const std::size_t end = (end_is_corner ? g.corner_row(ej, ek) : g.centre_row(ej, ek)) *
-                                g.row_stride +
-                            1 + ei;
+    const std::size_t end =
+        (end_is_corner ? g.corner_row(ej, ek) : g.centre_row(ej, ek)) * g.row_stride + 1 + ei;
     const float* k_bar = lat.stiffness[family].data() + start;
     double sum = 0.0;
     // Slots without a bar have zero stiffness and finite (ghost) displacements.
@@ -391,12 +388,11 @@ double family_energy(const Lattice& lat, int family, const State& state, bool mi
       const double e_u = elongation<kNL>(x.x, x.y, x.z, l0, to.u[0][end + i] - from.u[0][start + i],
                                          to.u[1][end + i] - from.u[1][start + i],
                                          to.u[2][end + i] - from.u[2][start + i]);
-      const double e_w =
-          mixed ? elongation<kNL>(x.x, x.y, x.z, l0,
-                                  to.u_next[0][end + i] - from.u_next[0][start + i],
-                                  to.u_next[1][end + i] - from.u_next[1][start + i],
-                                  to.u_next[2][end + i] - from.u_next[2][start + i])
-                : e_u;
+      const double e_w = mixed ? elongation<kNL>(x.x, x.y, x.z, l0,
+                                                 to.u_next[0][end + i] - from.u_next[0][start + i],
+                                                 to.u_next[1][end + i] - from.u_next[1][start + i],
+                                                 to.u_next[2][end + i] - from.u_next[2][start + i])
+                               : e_u;
       sum += 0.5 * lat.reference_stiffness[family] * double(k_bar[i]) * e_u * e_w;
     }
     sums[r] = sum;
@@ -412,7 +408,8 @@ double integrate_step(const Lattice& lattice, const NodeCoefficients& corner_coe
                       const NodeCoefficients& centre_coefficients, State& state, double dt,
                       Geometry geometry) {
   return geometry == Geometry::Nonlinear
-             ? integrate_step_impl<true>(lattice, corner_coefficients, centre_coefficients, state, dt)
+             ? integrate_step_impl<true>(lattice, corner_coefficients, centre_coefficients, state,
+                                         dt)
              : integrate_step_impl<false>(lattice, corner_coefficients, centre_coefficients, state,
                                           dt);
 }

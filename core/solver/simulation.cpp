@@ -67,7 +67,8 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const Model& model,
 
 void Simulation::compute_step() {
   auto v_of = [this](const Dof& d) -> double& { return state_.nodes(d.kind).v[d.axis][d.slot]; };
-  for (std::size_t i = 0; i < loads_.forced.size(); ++i) forced_v_old_[i] = v_of(loads_.forced[i].dof);
+  for (std::size_t i = 0; i < loads_.forced.size(); ++i)
+    forced_v_old_[i] = v_of(loads_.forced[i].dof);
   for (std::size_t i = 0; i < loads_.prescribed.size(); ++i) {
     prescribed_v_old_[i] = v_of(loads_.prescribed[i].dof);
   }
@@ -107,7 +108,8 @@ void Simulation::apply_forces(double t) {
     s.u_next[f.dof.axis][f.dof.slot] = s.u[f.dof.axis][f.dof.slot] + dt_ * v_new;
     ledger_.external_work += force * dt_ * 0.5 * (v_old + v_new);
     const double cdt = c.damping_dt[f.dof.slot];
-    ledger_.damping += 0.25 * cdt * ((v_old + v_new) * (v_old + v_new) - (v_old + v_free) * (v_old + v_free));
+    ledger_.damping +=
+        0.25 * cdt * ((v_old + v_new) * (v_old + v_new) - (v_old + v_free) * (v_old + v_free));
   }
 }
 
@@ -129,7 +131,8 @@ void Simulation::apply_prescribed(double t_next) {
     s.u_next[p.dof.axis][p.dof.slot] = s.u[p.dof.axis][p.dof.slot] + dt_ * v_new;
     ledger_.external_work += reaction * dt_ * 0.5 * (v_old + v_new);
     const double cdt = c.damping_dt[p.dof.slot];
-    ledger_.damping += 0.25 * cdt * ((v_old + v_new) * (v_old + v_new) - (v_old + v_free) * (v_old + v_free));
+    ledger_.damping +=
+        0.25 * cdt * ((v_old + v_new) * (v_old + v_new) - (v_old + v_free) * (v_old + v_free));
   }
 }
 
@@ -147,7 +150,8 @@ double Simulation::kinetic_energy() const {
     const NodeTable& t = lattice_.nodes(kind);
     const NodeState& s = state_.nodes(kind);
     for (std::size_t i = 0; i < t.mass.size(); ++i) {
-      total += 0.5 * t.mass[i] * (s.v[0][i] * s.v[0][i] + s.v[1][i] * s.v[1][i] + s.v[2][i] * s.v[2][i]);
+      total +=
+          0.5 * t.mass[i] * (s.v[0][i] * s.v[0][i] + s.v[1][i] * s.v[1][i] + s.v[2][i] * s.v[2][i]);
     }
   }
   return total;

@@ -23,11 +23,13 @@ class DofSpace {
     for (int a = 0; a < 3; ++a) {
       for (std::size_t s = 0; s < nc; ++s) {
         const double m = lat.corners.mass[s];
-        if (m > 0 && !lat.corners.fixed[a][s]) inv_sqrt_mass_[index(NodeKind::Corner, a, s)] = 1 / std::sqrt(m);
+        if (m > 0 && !lat.corners.fixed[a][s])
+          inv_sqrt_mass_[index(NodeKind::Corner, a, s)] = 1 / std::sqrt(m);
       }
       for (std::size_t s = 0; s < nz; ++s) {
         const double m = lat.centres.mass[s];
-        if (m > 0 && !lat.centres.fixed[a][s]) inv_sqrt_mass_[index(NodeKind::Centre, a, s)] = 1 / std::sqrt(m);
+        if (m > 0 && !lat.centres.fixed[a][s])
+          inv_sqrt_mass_[index(NodeKind::Centre, a, s)] = 1 / std::sqrt(m);
       }
     }
     state_.corners.resize(nc);

@@ -8,9 +8,9 @@
 namespace ldem {
 
 struct StabilityEstimate {
-  double omega_max = 0;     // rad/s: estimate of the highest natural frequency
-  double dt_limit = 0;      // s: 2 / omega_max
-  int iterations = 0;       // Lanczos steps taken
+  double omega_max = 0;       // rad/s: estimate of the highest natural frequency
+  double dt_limit = 0;        // s: 2 / omega_max
+  int iterations = 0;         // Lanczos steps taken
   double relative_bound = 0;  // the Ritz residual bound, relative to omega_max^2
 };
 

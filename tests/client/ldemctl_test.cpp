@@ -37,8 +37,9 @@ Outcome run_ldemctl(const std::string& args) {
 class LdemctlTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ldemctl_test_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("ldemctl_test_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -56,8 +57,9 @@ class LdemctlTest : public ::testing::Test {
 
 TEST_F(LdemctlTest, RunWritesTheResultFileAndExitsZero) {
   const fs::path out = dir_ / "out.h5";
-  const Outcome o = run_ldemctl("run " + (std::string(LDEM_TEST_DATA_DIR) + "/small_valid.textproto") +
-                                " -o " + out.string());
+  const Outcome o =
+      run_ldemctl("run " + (std::string(LDEM_TEST_DATA_DIR) + "/small_valid.textproto") + " -o " +
+                  out.string());
   EXPECT_EQ(o.exit_code, 0) << o.output;
   EXPECT_TRUE(fs::exists(out));
   EXPECT_FALSE(fs::exists(out.string() + ".partial"));

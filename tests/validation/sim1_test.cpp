@@ -81,11 +81,11 @@ TEST(Simulation1, TravelTimesOfPAndRayleighAtAMatchTheory) {
   const double r_travel = *group_arrival_time(a.time, component(a, 2), kGroupFraction) -
                           source_pick(r.model, PickRule::GroupArrival, kGroupFraction);
   const double p_theory = d / g.p_wave_speed(), r_theory = d / g.rayleigh_wave_speed();
-  std::printf("Simulation 1 at A (%.2f m): P %.5f s (theory %.5f, %+.2f %%), R %.5f s (theory %.5f, "
-              "%+.2f %%); dt %.4g s, energy residual %.2e\n",
-              d, p_travel, p_theory, 100 * (p_travel / p_theory - 1), r_travel, r_theory,
-              100 * (r_travel / r_theory - 1), r.outcome.info.dt,
-              r.outcome.info.max_relative_residual);
+  std::printf(
+      "Simulation 1 at A (%.2f m): P %.5f s (theory %.5f, %+.2f %%), R %.5f s (theory %.5f, "
+      "%+.2f %%); dt %.4g s, energy residual %.2e\n",
+      d, p_travel, p_theory, 100 * (p_travel / p_theory - 1), r_travel, r_theory,
+      100 * (r_travel / r_theory - 1), r.outcome.info.dt, r.outcome.info.max_relative_residual);
   EXPECT_NEAR(p_travel / p_theory, 1.0, kTolerance);
   EXPECT_NEAR(r_travel / r_theory, 1.0, kTolerance);
   EXPECT_LT(r.outcome.info.max_relative_residual, 1e-3);

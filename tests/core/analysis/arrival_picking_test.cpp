@@ -48,8 +48,9 @@ TEST(ArrivalPicking, SourcePickOfADelayedCopyCancelsTheDelay) {
   for (PickRule rule : {PickRule::FirstMotion, PickRule::GroupArrival}) {
     const double receiver = rule == PickRule::FirstMotion ? *first_motion_time(t, x, 0.02)
                                                           : *group_arrival_time(t, x, 0.1);
-    EXPECT_NEAR(receiver - *source_pick_time(burst, 0.4, rule, rule == PickRule::FirstMotion ? 0.02 : 0.1),
-                delay, 2 * dt);
+    EXPECT_NEAR(
+        receiver - *source_pick_time(burst, 0.4, rule, rule == PickRule::FirstMotion ? 0.02 : 0.1),
+        delay, 2 * dt);
   }
 }
 

@@ -40,9 +40,9 @@ TEST(Assemble, FreeFaceEdgesGetHalfAndDomainEdgesAQuarterStiffness) {
   const Model m = testing::box_model(3, 3, 3);
   const Lattice lat = assemble(m);
   const auto& g = lat.grid;
-  EXPECT_EQ(lat.stiffness[kEdgeX][g.corner_slot(1, 1, 1)], 1.0f);  // interior
-  EXPECT_EQ(lat.stiffness[kEdgeX][g.corner_slot(1, 0, 1)], 0.5f);  // on a face
-  EXPECT_EQ(lat.stiffness[kEdgeX][g.corner_slot(1, 0, 0)], 0.25f); // on a domain edge
+  EXPECT_EQ(lat.stiffness[kEdgeX][g.corner_slot(1, 1, 1)], 1.0f);   // interior
+  EXPECT_EQ(lat.stiffness[kEdgeX][g.corner_slot(1, 0, 1)], 0.5f);   // on a face
+  EXPECT_EQ(lat.stiffness[kEdgeX][g.corner_slot(1, 0, 0)], 0.25f);  // on a domain edge
   EXPECT_EQ(lat.stiffness[kCentreX][g.centre_slot(0, 0, 0)], 1.0f);
   EXPECT_EQ(lat.stiffness[kCentreX][g.centre_slot(2, 0, 0)], 0.0f);  // no cell beyond
   // Eq. 1-4 for nu = 0.25: A_n = 0.4 L^2 and E A_d / L_d = 1.5 * 0.4 E L.
@@ -110,9 +110,9 @@ TEST(Assemble, HomogenisedTensorIsIsotropicWithLambdaEqualMuForNuQuarter) {
   }
   for (int i = 0; i < 6; ++i) {
     for (int j = i + 1; j < 6; ++j) {
-      const double both =
-          2 * bulk_energy_density(strain * (voigt_strain(i) + voigt_strain(j)), young) /
-          (strain * strain);
+      const double both = 2 *
+                          bulk_energy_density(strain * (voigt_strain(i) + voigt_strain(j)), young) /
+                          (strain * strain);
       c(i, j) = c(j, i) = 0.5 * (both - c(i, i) - c(j, j));
     }
   }

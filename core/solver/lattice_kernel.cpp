@@ -65,8 +65,14 @@ inline double elongation(double x0, double x1, double x2, double l0, double dux,
 class RowAccess {
  public:
   RowAccess(const Lattice& lattice, const std::array<AlignedVector<double>, 3>& corner_u,
-            const std::array<AlignedVector<double>, 3>& centre_u, const double* zeros)
-      : lat_(lattice), g_(lattice.grid), cu_(corner_u), zu_(centre_u), zeros_(zeros) {}
+            const std::array<AlignedVector<double>, 3>& centre_u)
+      : lat_(lattice),
+        g_(lattice.grid),
+        cu_(corner_u),
+        zu_(centre_u),
+        zero_u_(g_.row_stride + 8, 0.0),
+        zero_k_(g_.row_stride + 8, 0.0f),
+        zeros_(zero_u_.data()) {}
 
   // Row pointers point at slot 0 (the ghost before node 0).
   Row corner(long j, long k) const {
@@ -89,11 +95,13 @@ class RowAccess {
   }
 
  private:
-  const float* zero_floats() const { return reinterpret_cast<const float*>(zeros_); }
+  const float* zero_floats() const { return zero_k_.data(); }
   const Lattice& lat_;
   const LatticeGrid& g_;
   const std::array<AlignedVector<double>, 3>& cu_;
   const std::array<AlignedVector<double>, 3>& zu_;
+  std::vector<double> zero_u_;  // the displacement of nodes beyond the box
+  std::vector<float> zero_k_;   // the stiffness of bars beyond the box
   const double* zeros_;
 };
 
@@ -298,14 +306,12 @@ void gather_row(const Lattice& lat, const RowAccess& rows, NodeKind kind, long j
   }
 }
 
-std::vector<double> zero_row(const LatticeGrid& g) { return std::vector<double>(g.row_stride + 8); }
 
 template <bool kNL>
 double integrate_step_impl(const Lattice& lat, const NodeCoefficients& cc,
                            const NodeCoefficients& zc, State& state, double dt) {
   const LatticeGrid& g = lat.grid;
-  const std::vector<double> zeros = zero_row(g);
-  const RowAccess rows(lat, state.corners.u, state.centres.u, zeros.data());
+  const RowAccess rows(lat, state.corners.u, state.centres.u);
   // One partial sum per row, added in row order afterwards: the same bits
   // whatever the thread count.
   std::vector<double> corner_sums(g.corner_rows()), centre_sums(g.centre_rows());
@@ -331,8 +337,7 @@ void internal_forces_impl(const Lattice& lat, const State& state, ForceField& cf
     cf[a].assign(g.corner_slots(), 0.0);
     zf[a].assign(g.centre_slots(), 0.0);
   }
-  const std::vector<double> zeros = zero_row(g);
-  const RowAccess rows(lat, state.corners.u, state.centres.u, zeros.data());
+  const RowAccess rows(lat, state.corners.u, state.centres.u);
   for_each_row(g, [&](NodeKind kind, long j, long k, long r, double* fx, double* fy, double* fz) {
     gather_row<kNL>(lat, rows, kind, j, k, fx, fy, fz);
     ForceField& out = kind == NodeKind::Corner ? cf : zf;

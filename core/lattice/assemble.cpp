@@ -84,7 +84,7 @@ void resize_table(NodeTable& t, std::size_t slots) {
 }
 
 // Adds a cell's shares of stiffness, mass and damping.
-void add_cell(Lattice& lat, std::uint32_t i, std::uint32_t j, std::uint32_t k,
+void add_cell(Lattice& lat, const Model& model, std::uint32_t i, std::uint32_t j, std::uint32_t k,
               const MaterialModel& mat, double alpha) {
   const LatticeGrid& g = lat.grid;
   const double l = lat.cell_size;
@@ -110,17 +110,19 @@ void add_cell(Lattice& lat, std::uint32_t i, std::uint32_t j, std::uint32_t k,
           static_cast<float>(k_longitudinal / 4);
     }
   }
-  // Half of each centre bar to a neighbour cell (the neighbour adds the other half).
+  // Half of each centre bar to a neighbour cell (the neighbour adds the other
+  // half); none to a removed neighbour, whose centre node is gone.
   const std::array<std::uint32_t, 3> n{g.nx, g.ny, g.nz};
   const std::array<std::uint32_t, 3> c{i, j, k};
   for (int axis = 0; axis < 3; ++axis) {
-    if (c[axis] + 1 < n[axis]) {
+    std::array<std::uint32_t, 3> up = c, down = c;
+    ++up[axis];
+    --down[axis];
+    if (c[axis] + 1 < n[axis] && model.cell_material_of(up[0], up[1], up[2]) != nullptr) {
       lat.stiffness[kCentreX + axis][centre] += static_cast<float>(k_longitudinal / 2);
     }
-    if (c[axis] > 0) {
-      std::array<std::uint32_t, 3> m = c;
-      m[axis] -= 1;
-      lat.stiffness[kCentreX + axis][g.centre_slot(m[0], m[1], m[2])] +=
+    if (c[axis] > 0 && model.cell_material_of(down[0], down[1], down[2]) != nullptr) {
+      lat.stiffness[kCentreX + axis][g.centre_slot(down[0], down[1], down[2])] +=
           static_cast<float>(k_longitudinal / 2);
     }
   }
@@ -182,8 +184,9 @@ void add_dashpots(Lattice& lat, const Model& model) {
         cell[normal] = face_is_max(face) ? n[normal] - 1 : 0;
         cell[u] = a;
         cell[w] = b;
-        const MaterialModel& mat =
-            model.materials[model.cell_material[model.cell_index(cell[0], cell[1], cell[2])]];
+        const MaterialModel* cell_mat = model.cell_material_of(cell[0], cell[1], cell[2]);
+        if (cell_mat == nullptr) continue;  // a removed cell has no face to absorb on
+        const MaterialModel& mat = *cell_mat;
         const double cp = mat.density * mat.p_wave_speed() * quarter_area;
         const double cs = mat.density * mat.s_wave_speed() * quarter_area;
         for (std::uint32_t o = 0; o < 4; ++o) {
@@ -218,8 +221,9 @@ void add_mirror_springs(Lattice& lat, const Model& model) {
         for (std::uint32_t i = 0; i < g.nx; ++i) {
           const std::array<std::uint32_t, 3> c{i, j, k};
           if (c[normal] != (face_is_max(face) ? n[normal] - 1 : 0)) continue;
-          const MaterialModel& mat =
-              model.materials[model.cell_material[model.cell_index(i, j, k)]];
+          const MaterialModel* cell_mat = model.cell_material_of(i, j, k);
+          if (cell_mat == nullptr) continue;
+          const MaterialModel& mat = *cell_mat;
           const double k_bar = bar_stiffness_factors(mat.poisson_ratio).longitudinal *
                                mat.young_modulus * lat.cell_size;
           const std::size_t slot = g.centre_slot(i, j, k);
@@ -289,7 +293,8 @@ Lattice assemble(const Model& model) {
     for (std::uint32_t j = 0; j < d.ny; ++j) {
       for (std::uint32_t i = 0; i < d.nx; ++i) {
         const std::uint16_t m = model.cell_material[model.cell_index(i, j, k)];
-        add_cell(lat, i, j, k, model.materials[m], alpha[m]);
+        if (m == kRemovedCell) continue;
+        add_cell(lat, model, i, j, k, model.materials[m], alpha[m]);
       }
     }
   }

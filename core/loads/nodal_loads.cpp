@@ -59,7 +59,14 @@ NodalLoads build_nodal_loads(const Model& model, const Lattice& lattice) {
                   const double u0 = lattice.origin[u] + a * l, w0 = lattice.origin[w] + b * l;
                   const double area = overlap(u0, u0 + l, t.rectangle.min[u], t.rectangle.max[u]) *
                                       overlap(w0, w0 + l, t.rectangle.min[w], t.rectangle.max[w]);
-                  if (area <= 0) continue;
+                  std::array<std::uint32_t, 3> cell{};
+                  cell[normal] = face_is_max(t.face) ? n[normal] - 1 : 0;
+                  cell[u] = a;
+                  cell[w] = b;
+                  // Pressure acts only where there is material under the face.
+                  if (area <= 0 || model.cell_material_of(cell[0], cell[1], cell[2]) == nullptr) {
+                    continue;
+                  }
                   for (std::uint32_t o = 0; o < 4; ++o) {
                     std::array<std::uint32_t, 3> c{};
                     c[normal] = face_is_max(t.face) ? n[normal] : 0;

@@ -118,12 +118,16 @@ struct ModelReport {
   std::vector<std::string> warnings;
 };
 
+/// The cell_material value of a removed cell (an open trench, a flaw).
+inline constexpr std::uint16_t kRemovedCell = 0xFFFF;
+
 struct Model {
   std::string name;
   std::string description;
   DomainModel domain;
   std::vector<MaterialModel> materials;
-  /// Per cell (x fastest, then y, then z): index into `materials`.
+  /// Per cell (x fastest, then y, then z): index into `materials`, or
+  /// kRemovedCell for a cell a region removed.
   std::vector<std::uint16_t> cell_material;
   std::uint16_t ground_material = 0;    // index into `materials`
   std::array<BoundaryKind, 6> faces{};  // indexed by Face
@@ -140,6 +144,11 @@ struct Model {
   ModelReport report;
 
   BoundaryKind boundary(Face face) const { return faces[static_cast<int>(face)]; }
+  /// The material of a cell, or nullptr if the cell is removed.
+  const MaterialModel* cell_material_of(std::uint32_t i, std::uint32_t j, std::uint32_t k) const {
+    const std::uint16_t m = cell_material[cell_index(i, j, k)];
+    return m == kRemovedCell ? nullptr : &materials[m];
+  }
   std::size_t cell_index(std::uint32_t i, std::uint32_t j, std::uint32_t k) const {
     return i + static_cast<std::size_t>(domain.nx) * (j + static_cast<std::size_t>(domain.ny) * k);
   }

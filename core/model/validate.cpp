@@ -316,8 +316,8 @@ class Validator {
     if (s_.materials_size() == 0) {
       add("materials", "at least one material is required, got none");
     }
-    if (s_.materials_size() > std::numeric_limits<std::uint16_t>::max()) {
-      add("materials", "at most 65535 materials, got " + std::to_string(s_.materials_size()));
+    if (s_.materials_size() >= kRemovedCell) {
+      add("materials", "at most 65534 materials, got " + std::to_string(s_.materials_size()));
     }
     for (int i = 0; i < s_.materials_size(); ++i) {
       const v1::Material& p = s_.materials(i);
@@ -406,7 +406,18 @@ class Validator {
     for (int i = 0; i < s_.regions_size(); ++i) {
       const v1::MaterialRegion& r = s_.regions(i);
       const std::string path = at("regions", i);
-      const std::optional<std::uint16_t> m = material_ref(path + ".material", r.material());
+      std::optional<std::uint16_t> m;
+      if (r.removed()) {
+        if (!r.material().empty()) {
+          add(path + ".material",
+              "must be empty when removed is true (the cells are removed), got \"" + r.material() +
+                  "\"");
+        } else {
+          m = kRemovedCell;
+        }
+      } else {
+        m = material_ref(path + ".material", r.material());
+      }
       bool ok = m.has_value();
       if (!r.has_box()) {
         add(path + ".box", "must be set");
@@ -442,6 +453,51 @@ class Validator {
           }
         }
       }
+    }
+    check_body_connected();
+  }
+
+  // Removed cells must leave one body: cells sharing a face, an edge or a
+  // corner share nodes, so the body's pieces are the 26-connected components
+  // of the remaining cells. A piece cut off (e.g. the load patch isolated by
+  // a trench) is almost certainly a mistake in the regions.
+  void check_body_connected() {
+    const DomainModel& d = model_.domain;
+    const std::size_t cells = model_.cell_material.size();
+    std::vector<std::int32_t> piece(cells, -1);
+    std::int32_t pieces = 0;
+    std::vector<std::size_t> stack;
+    for (std::size_t start = 0; start < cells; ++start) {
+      if (model_.cell_material[start] == kRemovedCell || piece[start] >= 0) continue;
+      piece[start] = pieces;
+      stack.push_back(start);
+      while (!stack.empty()) {
+        const std::size_t c = stack.back();
+        stack.pop_back();
+        const std::int64_t ci = std::int64_t(c % d.nx), cj = std::int64_t((c / d.nx) % d.ny),
+                           ck = std::int64_t(c / (std::size_t(d.nx) * d.ny));
+        for (std::int64_t dk = -1; dk <= 1; ++dk) {
+          for (std::int64_t dj = -1; dj <= 1; ++dj) {
+            for (std::int64_t di = -1; di <= 1; ++di) {
+              const std::int64_t i = ci + di, j = cj + dj, k = ck + dk;
+              if (i < 0 || j < 0 || k < 0 || i >= d.nx || j >= d.ny || k >= d.nz) continue;
+              const std::size_t n =
+                  model_.cell_index(std::uint32_t(i), std::uint32_t(j), std::uint32_t(k));
+              if (model_.cell_material[n] == kRemovedCell || piece[n] >= 0) continue;
+              piece[n] = pieces;
+              stack.push_back(n);
+            }
+          }
+        }
+      }
+      ++pieces;
+    }
+    if (pieces == 0) {
+      add("regions", "the removed regions remove every cell of the domain");
+    } else if (pieces > 1) {
+      add("regions", "the removed regions cut the body into " + std::to_string(pieces) +
+                         " disconnected pieces (a piece with the loads would float free of the " +
+                         "rest); make each removed box end inside the body");
     }
   }
 
@@ -922,7 +978,7 @@ class Validator {
 
     std::vector<bool> used(model_.materials.size(), false);
     for (const std::uint16_t m : model_.cell_material) {
-      used[m] = true;
+      if (m != kRemovedCell) used[m] = true;
     }
     for (std::size_t i = 0; i < model_.materials.size(); ++i) {
       const MaterialModel& m = model_.materials[i];

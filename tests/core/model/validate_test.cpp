@@ -357,6 +357,29 @@ const InvalidCase kInvalidCases[] = {
        set_box(r->mutable_box(), 0.3, -1, 0, 0.7, 1, 3);
      },
      "regions[0].box"},
+    {"RemovedRegionWithAMaterial",
+     [](v1::Scenario& s) {
+       v1::MaterialRegion* r = s.add_regions();
+       r->set_material("soil");
+       r->set_removed(true);
+       set_box(r->mutable_box(), 2, -1, 2, 3, 1, 3);
+     },
+     "regions[0].material"},
+    {"RemovedRegionCuttingTheBodyInTwo",
+     [](v1::Scenario& s) {
+       // A trench through the full depth and width at x = 2..3 m.
+       v1::MaterialRegion* r = s.add_regions();
+       r->set_removed(true);
+       set_box(r->mutable_box(), 2, -1, 0, 3, 1, 3);
+     },
+     "regions"},
+    {"RemovedRegionRemovingEverything",
+     [](v1::Scenario& s) {
+       v1::MaterialRegion* r = s.add_regions();
+       r->set_removed(true);
+       set_box(r->mutable_box(), -1, -1, -1, 6, 1, 4);
+     },
+     "regions"},
     {"RegionBoxInverted",
      [](v1::Scenario& s) {
        v1::MaterialRegion* r = s.add_regions();
@@ -578,4 +601,16 @@ TEST(Validate, ScenarioWithAllFieldsUnsetReportsTheRequiredOnes) {
 }
 
 }  // namespace
+TEST(Validate, RemovedRegionMarksItsCellsAndKeepsTheRestConnected) {
+  v1::Scenario s = small_valid();
+  v1::MaterialRegion* r = s.add_regions();
+  r->set_removed(true);
+  set_box(r->mutable_box(), 2, -1, 1.5, 3, 1, 3);  // an open trench 1.5 m deep
+  const auto m = validate(s);
+  ASSERT_TRUE(m.ok()) << m.status().to_string();
+  std::size_t removed = 0;
+  for (std::uint16_t c : m->cell_material) removed += c == kRemovedCell;
+  EXPECT_EQ(removed, 2u * 2 * 3);  // x cells 4, 5; y cells 0, 1; z cells 3, 4, 5
+}
+
 }  // namespace ldem

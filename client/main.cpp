@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   int exit_code = kExitOk;
   add_run_command(app, global, exit_code);
   add_validate_command(app, global, exit_code);
+  add_compare_command(app, global, exit_code);
   spdlog::set_level(spdlog::level::warn);
   try {
     app.parse(argc, argv);

@@ -15,5 +15,6 @@ struct GlobalOptions {
 /// Each adds its subcommand to `app`; the action stores its exit code in `exit_code`.
 void add_run_command(CLI::App& app, const GlobalOptions& global, int& exit_code);
 void add_validate_command(CLI::App& app, const GlobalOptions& global, int& exit_code);
+void add_compare_command(CLI::App& app, const GlobalOptions& global, int& exit_code);
 
 }  // namespace ldem::cli

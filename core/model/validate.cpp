@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "io/scenario_file.hpp"
+#include "lattice/absorbing_layer.hpp"
 #include "lattice/lattice.hpp"
 #include "solver/memory_estimate.hpp"
 #include "solver/stable_step.hpp"
@@ -147,6 +148,7 @@ class Validator {
     check_constraints();
     check_time();
     check_outputs();
+    check_absorbing_layer();
     if (!violations_.empty()) {
       return Status::invalid_argument(std::move(violations_));
     }
@@ -403,6 +405,7 @@ class Validator {
       model_.ground_material = *ground;
     }
     std::vector<std::pair<std::uint16_t, CellRange>> assignments;
+    std::vector<std::pair<int, CellRange>> ranges;  // region index, its cells
     for (int i = 0; i < s_.regions_size(); ++i) {
       const v1::MaterialRegion& r = s_.regions(i);
       const std::string path = at("regions", i);
@@ -433,6 +436,7 @@ class Validator {
           ok = false;
         } else if (m) {
           assignments.emplace_back(*m, cells);
+          ranges.emplace_back(i, cells);
         }
       }
       map_ok = map_ok && ok;
@@ -440,6 +444,7 @@ class Validator {
     if (!map_ok) {
       return;
     }
+    check_region_overlaps(ranges);
     const DomainModel& d = model_.domain;
     model_.cell_material.assign(static_cast<std::size_t>(d.nx) * d.ny * d.nz,
                                 model_.ground_material);
@@ -455,6 +460,32 @@ class Validator {
       }
     }
     check_body_connected();
+  }
+
+  // Later regions override earlier ones (SPEC 2.6); a region that a later
+  // one covers entirely has no effect, which is a mistake, and a partial
+  // overlap deserves a word.
+  void check_region_overlaps(const std::vector<std::pair<int, CellRange>>& ranges) {
+    for (std::size_t a = 0; a < ranges.size(); ++a) {
+      for (std::size_t b = a + 1; b < ranges.size(); ++b) {
+        const CellRange& x = ranges[a].second;
+        const CellRange& y = ranges[b].second;
+        bool overlap = true, covered = true;
+        for (int axis = 0; axis < 3; ++axis) {
+          const auto [x0, x1] = x.axis[axis];
+          const auto [y0, y1] = y.axis[axis];
+          overlap = overlap && std::max(x0, y0) <= std::min(x1, y1);
+          covered = covered && y0 <= x0 && x1 <= y1;
+        }
+        const std::string first = at("regions", ranges[a].first);
+        const std::string later = at("regions", ranges[b].first);
+        if (covered) {
+          add(first + ".box", "has no effect: every cell it selects is overridden by " + later);
+        } else if (overlap) {
+          warn(first + " and " + later + " overlap; " + later + " wins where they do");
+        }
+      }
+    }
   }
 
   // Removed cells must leave one body: cells sharing a face, an edge or a
@@ -529,6 +560,82 @@ class Validator {
           add(path, "unknown boundary kind value " + std::to_string(static_cast<int>(kinds[f])));
       }
     }
+  }
+
+  // After the domain, faces and excitations: the default needs f_d.
+  void check_absorbing_layer() {
+    bool any_absorbing = false;
+    for (BoundaryKind kind : model_.faces) any_absorbing |= kind == BoundaryKind::Absorbing;
+    const std::string path = "boundaries.absorbing_layer";
+    double f_d = 0;  // the lowest dominant frequency of the excitations
+    for (const ExcitationModel& e : model_.excitations) {
+      double f = 0;
+      if (const auto* sine = std::get_if<SineBurst>(&e.time_function.kind())) f = sine->frequency;
+      if (const auto* ricker = std::get_if<Ricker>(&e.time_function.kind())) {
+        f = ricker->peak_frequency;
+      }
+      if (f > 0 && (f_d == 0 || f < f_d)) f_d = f;
+    }
+    const MaterialModel* ground =
+        model_.materials.empty() ? nullptr : &model_.materials[model_.ground_material];
+    AbsorbingLayerModel layer;
+    bool defaulted = false;
+    if (s_.boundaries().has_absorbing_layer()) {
+      const v1::AbsorbingLayer& a = s_.boundaries().absorbing_layer();
+      bool ok = finite_value(path + ".thickness", a.thickness()) &&
+                finite_value(path + ".peak_damping", a.peak_damping()) &&
+                finite_value(path + ".exponent", a.exponent());
+      if (!ok) return;
+      if (a.thickness() < 0) add(path + ".thickness", "must be >= 0, got " + num(a.thickness()));
+      if (a.peak_damping() < 0) {
+        add(path + ".peak_damping", "must be >= 0, got " + num(a.peak_damping()));
+      }
+      if (a.exponent() < 0) add(path + ".exponent", "must be >= 0, got " + num(a.exponent()));
+      layer.thickness = std::max(a.thickness(), 0.0);
+      layer.peak_damping = a.peak_damping();
+      layer.exponent = a.exponent() > 0 ? a.exponent() : 2;
+      if (layer.thickness > 0 && layer.peak_damping == 0) {
+        if (f_d > 0) {
+          layer.peak_damping = 6 * f_d;
+        } else {
+          add(path + ".peak_damping",
+              "must be set: no excitation has a sine burst or Ricker wavelet to derive it from");
+        }
+      }
+    } else if (any_absorbing) {
+      if (f_d > 0 && ground != nullptr && ground->p_wave_speed() > 0) {
+        layer = default_absorbing_layer(*ground, f_d);
+        defaulted = true;
+      } else {
+        warn(
+            "absorbing faces without an absorbing layer: no excitation has a sine burst or "
+            "Ricker wavelet to size the default layer from, so only the dashpots absorb "
+            "(about 5 % of a P wave's amplitude is reflected); set boundaries.absorbing_layer");
+      }
+    }
+    if (!any_absorbing || !(layer.thickness > 0) || !domain_ok_) {
+      model_.absorbing_layer = any_absorbing ? layer : AbsorbingLayerModel{};
+      return;
+    }
+    const Vec3 extent = model_.domain.extent();
+    for (int f = 0; f < 6; ++f) {
+      if (model_.faces[f] != BoundaryKind::Absorbing) continue;
+      const double half = extent[face_axis(static_cast<Face>(f))] / 2;
+      if (layer.thickness <= half) continue;
+      if (defaulted) {
+        warn("the default absorbing layer (" + num(layer.thickness) + " m, 1.5 P wavelengths at " +
+             num(f_d) + " Hz) is clipped to half the domain, " + num(half) +
+             " m, along the normal of boundaries." + face_name(static_cast<Face>(f)) +
+             ": it will reflect more than its measured 1.2 %");
+        layer.thickness = half;
+      } else {
+        add(path + ".thickness", "must not exceed half the domain along the normal of boundaries." +
+                                     std::string(face_name(static_cast<Face>(f))) + ", " +
+                                     num(half) + " m, got " + num(layer.thickness));
+        break;
+      }
+    }
+    model_.absorbing_layer = layer;
   }
 
   std::optional<TimeFunction> check_time_function(const std::string& path,

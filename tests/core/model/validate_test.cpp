@@ -380,6 +380,16 @@ const InvalidCase kInvalidCases[] = {
        set_box(r->mutable_box(), -1, -1, -1, 6, 1, 4);
      },
      "regions"},
+    {"RegionEntirelyOverriddenByALaterOne",
+     [](v1::Scenario& s) {
+       v1::MaterialRegion* r = s.add_regions();
+       r->set_material("soil");
+       set_box(r->mutable_box(), 1, -1, 1, 2, 1, 2);
+       v1::MaterialRegion* later = s.add_regions();
+       later->set_removed(true);
+       set_box(later->mutable_box(), 0.5, -1, 0.5, 2.5, 1, 2.5);
+     },
+     "regions[0].box"},
     {"RegionBoxInverted",
      [](v1::Scenario& s) {
        v1::MaterialRegion* r = s.add_regions();
@@ -601,6 +611,18 @@ TEST(Validate, ScenarioWithAllFieldsUnsetReportsTheRequiredOnes) {
 }
 
 }  // namespace
+TEST(Validate, PartlyOverlappingRegionsWarnThatTheLaterWins) {
+  v1::Scenario s = small_valid();
+  for (double x0 : {1.0, 1.5}) {
+    v1::MaterialRegion* r = s.add_regions();
+    r->set_material("soil");
+    set_box(r->mutable_box(), x0, -1, 1, x0 + 1, 1, 2);
+  }
+  const auto m = validate(s);
+  ASSERT_TRUE(m.ok()) << m.status().to_string();
+  EXPECT_TRUE(has_warning_containing(m.value(), "regions[0] and regions[1] overlap"));
+}
+
 TEST(Validate, RemovedRegionMarksItsCellsAndKeepsTheRestConnected) {
   v1::Scenario s = small_valid();
   v1::MaterialRegion* r = s.add_regions();

@@ -2,12 +2,14 @@
 // Per-cell assembly (SPEC 2.1): a cell gives its full share to its 8
 // diagonals, 1/4 to each of its 12 edges, 1/2 to each centre bar to a
 // neighbour cell, rho L^3 / 2 of mass to its centre and rho L^3 / 16 to each
-// corner. Boundary conditions become DOF masks and face dashpots.
+// corner. Boundary conditions become DOF masks, face dashpots and the absorbing
+// layer's damping.
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
 
+#include "lattice/absorbing_layer.hpp"
 #include "lattice/lattice.hpp"
 
 namespace ldem {
@@ -301,6 +303,7 @@ Lattice assemble(const Model& model) {
   apply_face_conditions(lat, model);
   apply_constraints(lat, model);
   add_dashpots(lat, model);
+  add_absorbing_layer(lat, model);
   add_mirror_springs(lat, model);
   return lat;
 }

@@ -32,6 +32,9 @@ enum BarFamily : int {
 struct NodeTable {
   AlignedVector<double> mass;     // kg
   AlignedVector<double> damping;  // N s/m: mass-proportional c = sum of alpha_cell * m_share
+  /// N s/m: the absorbing layer's mass-proportional c, kept apart from the
+  /// material's so that the ledger counts it as absorbed; empty when no layer.
+  AlignedVector<double> layer_damping;
   std::array<AlignedVector<std::uint8_t>, 3> fixed;  // 1 where the DOF is held at zero
 };
 

@@ -59,6 +59,16 @@ struct MaterialModel {
   double rayleigh_wave_speed() const;  // m/s, exact root of the Rayleigh equation
 };
 
+/// A sponge of graded mass-proportional damping in front of the absorbing
+/// faces, alpha(d) = peak_damping (1 - d / thickness)^exponent at a distance d
+/// from the face (d < thickness), added to the material's damping; its
+/// dissipation counts as absorbed by the boundary.
+struct AbsorbingLayerModel {
+  double thickness = 0;     // m; 0: no layer (dashpots only)
+  double peak_damping = 0;  // 1/s: alpha at the face
+  double exponent = 2;      // p of the profile
+};
+
 struct PrescribedDisplacementTarget {
   Vec3 point;
   Axis axis = Axis::Z;
@@ -131,6 +141,7 @@ struct Model {
   std::vector<std::uint16_t> cell_material;
   std::uint16_t ground_material = 0;    // index into `materials`
   std::array<BoundaryKind, 6> faces{};  // indexed by Face
+  AbsorbingLayerModel absorbing_layer;  // in front of every absorbing face
   double reference_frequency = 0;       // Hz: f_p
   std::vector<ExcitationModel> excitations;
   std::vector<ConstraintModel> constraints;

@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <vector>
 
 namespace ldem {
@@ -235,10 +236,12 @@ void gather_centre_row(const Lattice& lat, const RowAccess& rows, long j, long k
   }
 }
 
-// v^{n+1/2} = a v + b F, u^{n+1} = u + dt v^{n+1/2}; returns sum c dt vbar^2.
-double update_row(std::size_t n, std::size_t offset, const NodeCoefficients& c, NodeState& s,
-                  double dt, const double* __restrict fx, const double* __restrict fy,
-                  const double* __restrict fz) {
+// v^{n+1/2} = a v + b F, u^{n+1} = u + dt v^{n+1/2}; returns sum c dt vbar^2
+// of the material's c and, with kLayer, of the absorbing layer's c.
+template <bool kLayer>
+StepDissipation update_row(std::size_t n, std::size_t offset, const NodeCoefficients& c,
+                           NodeState& s, double dt, const double* __restrict fx,
+                           const double* __restrict fy, const double* __restrict fz) {
   const double* __restrict ax = c.a[0].data() + offset;
   const double* __restrict ay = c.a[1].data() + offset;
   const double* __restrict az = c.a[2].data() + offset;
@@ -246,6 +249,7 @@ double update_row(std::size_t n, std::size_t offset, const NodeCoefficients& c, 
   const double* __restrict by = c.b[1].data() + offset;
   const double* __restrict bz = c.b[2].data() + offset;
   const double* __restrict cdt = c.damping_dt.data() + offset;
+  const double* __restrict ldt = kLayer ? c.layer_damping_dt.data() + offset : nullptr;
   double* __restrict vx = s.v[0].data() + offset;
   double* __restrict vy = s.v[1].data() + offset;
   double* __restrict vz = s.v[2].data() + offset;
@@ -255,14 +259,16 @@ double update_row(std::size_t n, std::size_t offset, const NodeCoefficients& c, 
   double* __restrict nx = s.u_next[0].data() + offset;
   double* __restrict ny = s.u_next[1].data() + offset;
   double* __restrict nz = s.u_next[2].data() + offset;
-  double dissipated = 0.0;
-#pragma omp simd reduction(+ : dissipated)
+  double dissipated = 0.0, absorbed = 0.0;
+#pragma omp simd reduction(+ : dissipated, absorbed)
   for (std::size_t i = 0; i < n; ++i) {
     const double wx = ax[i] * vx[i] + bx[i] * fx[i];
     const double wy = ay[i] * vy[i] + by[i] * fy[i];
     const double wz = az[i] * vz[i] + bz[i] * fz[i];
     const double mx = 0.5 * (vx[i] + wx), my = 0.5 * (vy[i] + wy), mz = 0.5 * (vz[i] + wz);
-    dissipated += cdt[i] * (mx * mx + my * my + mz * mz);
+    const double vbar2 = mx * mx + my * my + mz * mz;
+    dissipated += cdt[i] * vbar2;
+    if constexpr (kLayer) absorbed += ldt[i] * vbar2;
     vx[i] = wx;
     vy[i] = wy;
     vz[i] = wz;
@@ -270,7 +276,14 @@ double update_row(std::size_t n, std::size_t offset, const NodeCoefficients& c, 
     ny[i] = uy[i] + dt * wy;
     nz[i] = uz[i] + dt * wz;
   }
-  return dissipated;
+  return {dissipated, absorbed};
+}
+
+StepDissipation update_any_row(std::size_t n, std::size_t offset, const NodeCoefficients& c,
+                               NodeState& s, double dt, const double* fx, const double* fy,
+                               const double* fz) {
+  return c.layer_damping_dt.empty() ? update_row<false>(n, offset, c, s, dt, fx, fy, fz)
+                                    : update_row<true>(n, offset, c, s, dt, fx, fy, fz);
 }
 
 // Runs `per_row(kind, j, k, row_offset, fx, fy, fz)` over every row of both
@@ -306,28 +319,31 @@ void gather_row(const Lattice& lat, const RowAccess& rows, NodeKind kind, long j
   }
 }
 
-
 template <bool kNL>
-double integrate_step_impl(const Lattice& lat, const NodeCoefficients& cc,
-                           const NodeCoefficients& zc, State& state, double dt) {
+StepDissipation integrate_step_impl(const Lattice& lat, const NodeCoefficients& cc,
+                                    const NodeCoefficients& zc, State& state, double dt) {
   const LatticeGrid& g = lat.grid;
   const RowAccess rows(lat, state.corners.u, state.centres.u);
   // One partial sum per row, added in row order afterwards: the same bits
   // whatever the thread count.
-  std::vector<double> corner_sums(g.corner_rows()), centre_sums(g.centre_rows());
+  std::vector<StepDissipation> corner_sums(g.corner_rows()), centre_sums(g.centre_rows());
   for_each_row(g, [&](NodeKind kind, long j, long k, long r, double* fx, double* fy, double* fz) {
     gather_row<kNL>(lat, rows, kind, j, k, fx, fy, fz);
     const std::size_t offset = std::size_t(r) * g.row_stride + 1;
     if (kind == NodeKind::Corner) {
-      corner_sums[r] = update_row(g.nx + 1, offset, cc, state.corners, dt, fx, fy, fz);
+      corner_sums[r] = update_any_row(g.nx + 1, offset, cc, state.corners, dt, fx, fy, fz);
     } else {
-      centre_sums[r] = update_row(g.nx, offset, zc, state.centres, dt, fx, fy, fz);
+      centre_sums[r] = update_any_row(g.nx, offset, zc, state.centres, dt, fx, fy, fz);
     }
   });
-  double dissipated = 0.0;
-  for (double s : corner_sums) dissipated += s;
-  for (double s : centre_sums) dissipated += s;
-  return dissipated;
+  StepDissipation total;
+  for (const std::vector<StepDissipation>* sums : {&corner_sums, &centre_sums}) {
+    for (const StepDissipation& s : *sums) {
+      total.damping += s.damping;
+      total.absorbed += s.absorbed;
+    }
+  }
+  return total;
 }
 
 template <bool kNL>
@@ -409,9 +425,9 @@ double family_energy(const Lattice& lat, int family, const State& state, bool mi
 
 }  // namespace
 
-double integrate_step(const Lattice& lattice, const NodeCoefficients& corner_coefficients,
-                      const NodeCoefficients& centre_coefficients, State& state, double dt,
-                      Geometry geometry) {
+StepDissipation integrate_step(const Lattice& lattice, const NodeCoefficients& corner_coefficients,
+                               const NodeCoefficients& centre_coefficients, State& state, double dt,
+                               Geometry geometry) {
   return geometry == Geometry::Nonlinear
              ? integrate_step_impl<true>(lattice, corner_coefficients, centre_coefficients, state,
                                          dt)

@@ -13,14 +13,20 @@ namespace ldem {
 
 using ForceField = std::array<AlignedVector<double>, 3>;
 
+/// Energy (J) dissipated in one step, each part sum of c dt |(v^{n-1/2} + v^{n+1/2})/2|^2.
+struct StepDissipation {
+  double damping = 0;   // by the material's mass-proportional damping
+  double absorbed = 0;  // by the absorbing layer's
+};
+
 /// One central-difference step for every node: F^n = F_int(u^n) from `state.u`,
 /// v^{n+1/2} = a v^{n-1/2} + b F^n into `state.v`, u^{n+1} = u^n + dt v^{n+1/2}
-/// into `state.u_next`. Returns the energy (J) the mass-proportional damping
-/// dissipated in the step, sum of c dt |(v^{n-1/2} + v^{n+1/2})/2|^2.
+/// into `state.u_next`. Returns the energy the mass-proportional damping
+/// (material and absorbing layer) dissipated in the step.
 /// External loads and prescribed motion are applied afterwards by the caller.
-double integrate_step(const Lattice& lattice, const NodeCoefficients& corner_coefficients,
-                      const NodeCoefficients& centre_coefficients, State& state, double dt,
-                      Geometry geometry);
+StepDissipation integrate_step(const Lattice& lattice, const NodeCoefficients& corner_coefficients,
+                               const NodeCoefficients& centre_coefficients, State& state, double dt,
+                               Geometry geometry);
 
 /// Internal nodal forces F_int(u) (N) of displacement `state.u`, into the
 /// given fields (resized to the slot counts).

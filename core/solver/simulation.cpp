@@ -20,6 +20,9 @@ void set_up_coefficients(const NodeTable& table, const std::vector<Dashpot>& das
                          NodeCoefficients& c) {
   const std::size_t slots = table.mass.size();
   c.damping_dt.assign(slots, 0.0);
+  const bool layer = !table.layer_damping.empty();
+  c.layer_damping_dt.assign(layer ? slots : 0, 0.0);
+  auto layer_damping = [&](std::size_t s) { return layer ? table.layer_damping[s] : 0.0; };
   for (int a = 0; a < 3; ++a) {
     c.a[a].assign(slots, 0.0);
     c.b[a].assign(slots, 0.0);
@@ -33,10 +36,13 @@ void set_up_coefficients(const NodeTable& table, const std::vector<Dashpot>& das
   };
   for (std::size_t s = 0; s < slots; ++s) {
     c.damping_dt[s] = table.damping[s] * dt;
-    for (int axis = 0; axis < 3; ++axis) set(s, axis, table.damping[s]);
+    if (layer) c.layer_damping_dt[s] = table.layer_damping[s] * dt;
+    for (int axis = 0; axis < 3; ++axis) set(s, axis, table.damping[s] + layer_damping(s));
   }
   // Each (slot, axis) has at most one dashpot (assemble sums them).
-  for (const Dashpot& d : dashpots) set(d.slot, d.axis, table.damping[d.slot] + d.coefficient);
+  for (const Dashpot& d : dashpots) {
+    set(d.slot, d.axis, table.damping[d.slot] + layer_damping(d.slot) + d.coefficient);
+  }
 }
 
 }  // namespace
@@ -75,8 +81,10 @@ void Simulation::compute_step() {
   for (std::size_t i = 0; i < lattice_.dashpots.size(); ++i) {
     dashpot_v_old_[i] = state_.corners.v[lattice_.dashpots[i].axis][lattice_.dashpots[i].slot];
   }
-  ledger_.damping += integrate_step(lattice_, corner_coefficients_, centre_coefficients_, state_,
-                                    dt_, model_.geometry);
+  const StepDissipation dissipated = integrate_step(
+      lattice_, corner_coefficients_, centre_coefficients_, state_, dt_, model_.geometry);
+  ledger_.damping += dissipated.damping;
+  ledger_.absorbed += dissipated.absorbed;
   const double t = time();
   apply_forces(t);
   apply_prescribed(t + dt_);
@@ -107,9 +115,7 @@ void Simulation::apply_forces(double t) {
     s.v[f.dof.axis][f.dof.slot] = v_new;
     s.u_next[f.dof.axis][f.dof.slot] = s.u[f.dof.axis][f.dof.slot] + dt_ * v_new;
     ledger_.external_work += force * dt_ * 0.5 * (v_old + v_new);
-    const double cdt = c.damping_dt[f.dof.slot];
-    ledger_.damping +=
-        0.25 * cdt * ((v_old + v_new) * (v_old + v_new) - (v_old + v_free) * (v_old + v_free));
+    correct_dissipation(c, f.dof.slot, v_old, v_free, v_new);
   }
 }
 
@@ -130,10 +136,17 @@ void Simulation::apply_prescribed(double t_next) {
     s.v[p.dof.axis][p.dof.slot] = v_new;
     s.u_next[p.dof.axis][p.dof.slot] = s.u[p.dof.axis][p.dof.slot] + dt_ * v_new;
     ledger_.external_work += reaction * dt_ * 0.5 * (v_old + v_new);
-    const double cdt = c.damping_dt[p.dof.slot];
-    ledger_.damping +=
-        0.25 * cdt * ((v_old + v_new) * (v_old + v_new) - (v_old + v_free) * (v_old + v_free));
+    correct_dissipation(c, p.dof.slot, v_old, v_free, v_new);
   }
+}
+
+// The sweep counted the DOF's damping with v_free; v+ = v_new replaces it.
+void Simulation::correct_dissipation(const NodeCoefficients& c, std::size_t slot, double v_old,
+                                     double v_free, double v_new) {
+  const double change =
+      0.25 * ((v_old + v_new) * (v_old + v_new) - (v_old + v_free) * (v_old + v_free));
+  ledger_.damping += c.damping_dt[slot] * change;
+  if (!c.layer_damping_dt.empty()) ledger_.absorbed += c.layer_damping_dt[slot] * change;
 }
 
 void Simulation::absorb_in_dashpots() {

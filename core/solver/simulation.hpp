@@ -16,7 +16,7 @@ namespace ldem {
 struct EnergyLedger {
   double external_work = 0;  // by forces and prescribed displacements
   double damping = 0;        // dissipated by mass-proportional damping
-  double absorbed = 0;       // dissipated by the boundary dashpots
+  double absorbed = 0;       // dissipated by the boundary dashpots and absorbing layer
 };
 
 struct SimulationOptions {
@@ -56,6 +56,8 @@ class Simulation {
   Simulation(const Model& model, Lattice lattice);
   void apply_forces(double t);
   void apply_prescribed(double t_next);
+  void correct_dissipation(const NodeCoefficients& c, std::size_t slot, double v_old, double v_free,
+                           double v_new);
   void absorb_in_dashpots();
 
   const Model& model_;

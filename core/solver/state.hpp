@@ -40,10 +40,13 @@ struct State {
 /// Per-DOF update coefficients of the central-difference step with damping c
 /// taken at the mid-step velocity:
 ///   v^{n+1/2} = a v^{n-1/2} + b F^n,  a = (m - c dt/2)/(m + c dt/2), b = dt/(m + c dt/2).
-/// Held DOFs have a = b = 0. `damping_dt` is c_mass dt per node, for the ledger.
+/// Held DOFs have a = b = 0. For the ledger, per node: `damping_dt` is the
+/// material's c dt, `layer_damping_dt` the absorbing layer's (empty when the
+/// lattice has no layer).
 struct NodeCoefficients {
   std::array<AlignedVector<double>, 3> a, b;
   AlignedVector<double> damping_dt;
+  AlignedVector<double> layer_damping_dt;
 };
 
 }  // namespace ldem

@@ -390,6 +390,18 @@ const InvalidCase kInvalidCases[] = {
        set_box(later->mutable_box(), 0.5, -1, 0.5, 2.5, 1, 2.5);
      },
      "regions[0].box"},
+    {"AbsorbingLayerWithNegativeThickness",
+     [](v1::Scenario& s) { s.mutable_boundaries()->mutable_absorbing_layer()->set_thickness(-1); },
+     "boundaries.absorbing_layer.thickness"},
+    {"AbsorbingLayerThickerThanHalfTheDomain",
+     [](v1::Scenario& s) {
+       // The domain is 3 m deep below the absorbing z_min face and 5 m long before x_max.
+       s.mutable_boundaries()->mutable_absorbing_layer()->set_thickness(2.0);
+     },
+     "boundaries.absorbing_layer.thickness"},
+    {"AbsorbingLayerWithNegativeExponent",
+     [](v1::Scenario& s) { s.mutable_boundaries()->mutable_absorbing_layer()->set_exponent(-2); },
+     "boundaries.absorbing_layer.exponent"},
     {"RegionBoxInverted",
      [](v1::Scenario& s) {
        v1::MaterialRegion* r = s.add_regions();

@@ -3,6 +3,8 @@
 // Status at once (STYLE 2.5); every message names the file and the object.
 #include "io/result_reader.hpp"
 
+#include "io/hdf5_handle.hpp"
+
 #include <hdf5.h>
 
 #include <cstdint>
@@ -16,29 +18,7 @@ namespace fs = std::filesystem;
 
 constexpr std::uint32_t kKnownFormatVersion = 1;
 
-/// Owns one HDF5 identifier and releases it with the matching H5?close.
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  Handle(Handle&& other) noexcept
-      : id_(std::exchange(other.id_, hid_t{-1})), closer_(other.closer_) {}
-  Handle& operator=(Handle&&) = delete;
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() {
-    if (id_ >= 0) {
-      (void)closer_(id_);
-    }
-  }
-
-  bool valid() const { return id_ >= 0; }
-  hid_t get() const { return id_; }
-
- private:
-  hid_t id_ = -1;
-  Closer closer_;
-};
+using hdf5::Handle;
 
 herr_t collect_error(unsigned /*n*/, const H5E_error2_t* error, void* data) {
   auto* out = static_cast<std::string*>(data);

@@ -4,6 +4,8 @@
 // (STYLE 2.5); the layout is docs/results.md.
 #include "io/result_writer.hpp"
 
+#include "io/hdf5_handle.hpp"
+
 #include <fcntl.h>
 #include <hdf5.h>
 #include <unistd.h>
@@ -42,31 +44,7 @@ constexpr hsize_t kMaxSnapshotChunkBytes = hsize_t{256} << 20;
 // /snapshots/time and /snapshots/step grow by one row per snapshot.
 constexpr hsize_t kSnapshotIndexChunkRows = 256;
 
-/// Owns one HDF5 identifier and releases it with the matching H5?close.
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  Handle(Handle&& other) noexcept
-      : id_(std::exchange(other.id_, hid_t{-1})), closer_(other.closer_) {}
-  Handle& operator=(Handle&&) = delete;
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() { (void)close(); }
-
-  bool valid() const { return id_ >= 0; }
-  hid_t get() const { return id_; }
-  /// Closes now; a negative result is an HDF5 error (the stack holds why).
-  herr_t close() {
-    const herr_t rc = id_ >= 0 ? closer_(id_) : 0;
-    id_ = -1;
-    return rc;
-  }
-
- private:
-  hid_t id_ = -1;
-  Closer closer_;
-};
+using hdf5::Handle;
 
 herr_t collect_error(unsigned /*n*/, const H5E_error2_t* error, void* data) {
   auto* out = static_cast<std::vector<std::string>*>(data);

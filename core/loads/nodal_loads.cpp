@@ -83,7 +83,14 @@ NodalLoads build_nodal_loads(const Model& model, const Lattice& lattice) {
   }
   for (auto& [key, terms] : forces) {
     const auto [kind, slot, axis] = key;
-    loads.forced.push_back({{NodeKind(kind), slot, std::uint8_t(axis)}, std::move(terms)});
+    ForcedDof f{{NodeKind(kind), slot, std::uint8_t(axis)}, std::move(terms), -1};
+    for (std::size_t p = 0; p < loads.prescribed.size(); ++p) {
+      const Dof& d = loads.prescribed[p].dof;
+      if (d.kind == f.dof.kind && d.slot == f.dof.slot && d.axis == f.dof.axis) {
+        f.prescribed = std::int32_t(p);
+      }
+    }
+    loads.forced.push_back(std::move(f));
   }
   return loads;
 }

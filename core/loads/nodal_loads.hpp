@@ -24,6 +24,10 @@ struct ForcedDof {
     double weight = 0;             // N per unit of the time function
   };
   std::vector<Term> terms;
+  /// Index into NodalLoads::prescribed of a prescribed displacement of the
+  /// same DOF, or -1. While that one drives the DOF the force does nothing:
+  /// the reaction supplies whatever force the motion needs.
+  std::int32_t prescribed = -1;
 };
 
 /// A DOF whose displacement follows amplitude * f(t) (m) until release_time.

@@ -1024,7 +1024,10 @@ class Validator {
         const std::size_t slot = lattice.grid.slot(n);
         const std::string node = std::string(n.kind == NodeKind::Corner ? "corner" : "centre") +
                                  " node at " + vec(lattice.position(n));
-        if (lattice.nodes(n.kind).fixed[a][slot]) {
+        if (!(lattice.nodes(n.kind).mass[slot] > 0)) {
+          add(path + ".prescribed_displacement.point",
+              "its nearest node (" + node + ") belongs only to removed cells: it has no mass");
+        } else if (lattice.nodes(n.kind).fixed[a][slot]) {
           add(path + ".prescribed_displacement.point",
               "its nearest node (" + node + ") has its " + kAxisNames[a] +
                   " displacement held at zero by " + held_by(lattice, n, a) +
@@ -1038,7 +1041,10 @@ class Validator {
       } else if (const auto* pf = std::get_if<PointForceTarget>(&e.target)) {
         const NodeRef n = lattice.nearest_node(pf->point);
         const int a = static_cast<int>(pf->axis);
-        if (lattice.nodes(n.kind).fixed[a][lattice.grid.slot(n)]) {
+        if (!(lattice.nodes(n.kind).mass[lattice.grid.slot(n)] > 0)) {
+          add(path + ".point_force.point", "its nearest node (at " + vec(lattice.position(n)) +
+                                               ") belongs only to removed cells: it has no mass");
+        } else if (lattice.nodes(n.kind).fixed[a][lattice.grid.slot(n)]) {
           warn(path + ": the point force acts along " + kAxisNames[a] + " on a node held by " +
                held_by(lattice, n, a) + ", so it does nothing");
         }
@@ -1049,6 +1055,33 @@ class Validator {
                (kind == BoundaryKind::Fixed ? "fixed" : "a symmetry plane") +
                ": its nodes cannot move along the normal, so the load does nothing");
         }
+      }
+    }
+    // Probes on removed cells record a node that never moves.
+    auto warn_if_massless = [&](const std::string& path, const Vec3& p) {
+      const NodeRef n = lattice.nearest_node(p);
+      if (!(lattice.nodes(n.kind).mass[lattice.grid.slot(n)] > 0)) {
+        warn(path + ": the nearest node (at " + vec(lattice.position(n)) +
+             ") belongs only to removed cells and never moves");
+      }
+    };
+    for (std::size_t i = 0; i < model_.outputs.probes.size(); ++i) {
+      warn_if_massless(at("outputs.probes", int(i)), model_.outputs.probes[i].point);
+    }
+    for (std::size_t i = 0; i < model_.outputs.lines.size(); ++i) {
+      const LineProbeModel& line = model_.outputs.lines[i];
+      int massless = 0;
+      for (std::uint32_t k = 0; k < line.count; ++k) {
+        const double w = double(k) / double(line.count - 1);
+        const Vec3 p{line.start.x + w * (line.end.x - line.start.x),
+                     line.start.y + w * (line.end.y - line.start.y),
+                     line.start.z + w * (line.end.z - line.start.z)};
+        const NodeRef n = lattice.nearest_node(p);
+        massless += !(lattice.nodes(n.kind).mass[lattice.grid.slot(n)] > 0);
+      }
+      if (massless > 0) {
+        warn(at("outputs.lines", int(i)) + ": " + std::to_string(massless) +
+             " of its points are nodes of removed cells only, which never move");
       }
     }
     const StabilityEstimate est = estimate_stability(lattice);

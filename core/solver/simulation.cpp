@@ -47,6 +47,10 @@ void set_up_coefficients(const NodeTable& table, const std::vector<Dashpot>& das
 
 }  // namespace
 
+bool Simulation::prescribed_active(const PrescribedDof& p, double t_next) {
+  return t_next <= p.release_time * (1 + 1e-12);
+}
+
 Simulation::Simulation(const Model& model, Lattice lattice)
     : model_(model), lattice_(std::move(lattice)) {}
 
@@ -102,6 +106,7 @@ void Simulation::commit_step() {
 void Simulation::apply_forces(double t) {
   for (std::size_t i = 0; i < loads_.forced.size(); ++i) {
     const ForcedDof& f = loads_.forced[i];
+    if (f.prescribed >= 0 && prescribed_active(loads_.prescribed[f.prescribed], t + dt_)) continue;
     double force = 0;
     for (const ForcedDof::Term& term : f.terms) {
       force += term.weight * model_.excitations[term.excitation].time_function(t);
@@ -123,7 +128,7 @@ void Simulation::apply_forces(double t) {
 void Simulation::apply_prescribed(double t_next) {
   for (std::size_t i = 0; i < loads_.prescribed.size(); ++i) {
     const PrescribedDof& p = loads_.prescribed[i];
-    if (t_next > p.release_time * (1 + 1e-12)) continue;
+    if (!prescribed_active(p, t_next)) continue;
     const ExcitationModel& ex = model_.excitations[p.excitation];
     NodeState& s = state_.nodes(p.dof.kind);
     const NodeCoefficients& c =

@@ -54,6 +54,8 @@ class Simulation {
 
  private:
   Simulation(const Model& model, Lattice lattice);
+  /// Whether a prescribed displacement still drives its DOF at t_{n+1}.
+  static bool prescribed_active(const PrescribedDof& p, double t_next);
   void apply_forces(double t);
   void apply_prescribed(double t_next);
   void correct_dissipation(const NodeCoefficients& c, std::size_t slot, double v_old, double v_free,

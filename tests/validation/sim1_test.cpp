@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "analysis/arrival_picking.hpp"
 #include "io/scenario_file.hpp"
@@ -27,15 +28,15 @@ struct Sim1Run {
 
 Sim1Run run_example(const char* file) {
   auto scenario = load_scenario(std::string(LDEM_SOURCE_DIR) + "/examples/" + file);
-  EXPECT_TRUE(scenario.ok()) << scenario.status().to_string();
+  if (!scenario.ok()) throw std::runtime_error(scenario.status().to_string());
   auto model = validate(scenario.value());
-  EXPECT_TRUE(model.ok()) << model.status().to_string();
+  if (!model.ok()) throw std::runtime_error(model.status().to_string());
   Sim1Run r{std::move(model).value(), {}};
   RunObserver quiet;
   RunRequest request;
   request.model = &r.model;
   auto outcome = run(request, quiet);
-  EXPECT_TRUE(outcome.ok()) << outcome.status().to_string();
+  if (!outcome.ok()) throw std::runtime_error(outcome.status().to_string());
   r.outcome = std::move(outcome).value();
   return r;
 }

@@ -30,9 +30,15 @@ class Simulation2 : public ::testing::Test {
   static fs::path run_example(const std::string& name) {
     auto scenario =
         load_scenario(std::string(LDEM_SOURCE_DIR) + "/examples/" + name + ".textproto");
-    EXPECT_TRUE(scenario.ok()) << scenario.status().to_string();
+    if (!scenario.ok()) {
+      ADD_FAILURE() << scenario.status().to_string();
+      return {};
+    }
     auto model = validate(scenario.value());
-    EXPECT_TRUE(model.ok()) << model.status().to_string();
+    if (!model.ok()) {
+      ADD_FAILURE() << model.status().to_string();
+      return {};
+    }
     RunObserver quiet;
     RunRequest request;
     request.model = &model.value();
@@ -47,16 +53,24 @@ class Simulation2 : public ::testing::Test {
     const fs::path a = run_example(baseline), b = run_example(barrier);
     auto la = read_line(a, "surface");
     auto lb = read_line(b, "surface");
-    EXPECT_TRUE(la.ok() && lb.ok());
     auto lambda = read_model_attribute(a, "lambda_min");
+    if (!la.ok() || !lb.ok() || !lambda.ok()) {
+      ADD_FAILURE() << "cannot read the result files of " << baseline << " and " << barrier;
+      return {};
+    }
     auto table = reduction_ratio(la.value(), lb.value(), 25.0, lambda.value());
-    EXPECT_TRUE(table.ok()) << table.status().to_string();
+    if (!table.ok()) {
+      ADD_FAILURE() << table.status().to_string();
+      return {};
+    }
     std::printf("%s vs %s: x'/lambda_min r_uz\n", baseline.c_str(), barrier.c_str());
     std::optional<double> first_above;
     for (const ReductionRow& r : table->rows) {
       if (r.x_prime > 0 && r.r_uz && *r.r_uz > 1 && !first_above)
         first_above = r.x_prime_over_lambda_min;
-      if (int(r.point) % 4 == 1) std::printf("  %6.3f %6.3f\n", r.x_prime_over_lambda_min, *r.r_uz);
+      if (int(r.point) % 4 == 1 && r.r_uz) {
+        std::printf("  %6.3f %6.3f\n", r.x_prime_over_lambda_min, *r.r_uz);
+      }
     }
     if (first_above) {
       std::printf("  r_uz first rises above 1 behind the barrier at x'/lambda_min = %.3f\n",
@@ -69,10 +83,12 @@ class Simulation2 : public ::testing::Test {
   }
 
   static void expect_shielding_just_behind(const ReductionTable& t) {
-    // "Immediately behind the barrier": 0 < x' <= 2 m, i.e. up to ~0.4 lambda_min.
+    // "Immediately behind the barrier": beyond its 0.5 m width up to 2.5 m
+    // (x' = 0.75..2.25 m, ~0.15..0.45 lambda_min); the point at x' = 0.25 m
+    // lies inside the barrier (or the trench, whose node never moves).
     int checked = 0;
     for (const ReductionRow& r : t.rows) {
-      if (r.x_prime > 0 && r.x_prime <= 2.0) {
+      if (r.x_prime > 0.5 && r.x_prime <= 2.5) {
         ASSERT_TRUE(r.r_uz.has_value());
         EXPECT_LT(*r.r_uz, 1.0) << "x' = " << r.x_prime;
         ++checked;

@@ -40,7 +40,10 @@ struct Measured {
 std::vector<double> run_and_probe(const Model& m, const NodeRef& node, int axis,
                                   std::uint64_t steps, int threads, Measured* measured = nullptr) {
   auto created = Simulation::create(m, {threads});
-  EXPECT_TRUE(created.ok()) << created.status().to_string();
+  if (!created.ok()) {
+    ADD_FAILURE() << created.status().to_string();
+    return {};
+  }
   Simulation& sim = *created.value();
   const std::size_t slot = sim.lattice().grid.slot(node);
   std::vector<double> v(steps);

@@ -142,6 +142,23 @@ TEST(EnergyBalance, DampedAbsorbingRunWithPrescribedMotionCloses) {
   EXPECT_LT(max_relative_residual(e), 1e-12);
 }
 
+TEST(EnergyBalance, ForceOnAPrescribedDofKeepsTheLedgerClosed) {
+  // A pressure patch that covers a prescribed corner: while prescribed, the
+  // reaction supplies the DOF's whole external force.
+  Model m = testing::box_model(6, 4, 5);
+  m.geometry = Geometry::Linearised;
+  m.faces[int(Face::ZMin)] = BoundaryKind::Fixed;
+  m.excitations.push_back({"burst", 1e-4, TimeFunction(SineBurst{50, 0.0, 0.04}),
+                           PrescribedDisplacementTarget{{1.0, 1.0, 2.5}, Axis::Z, 0.04}});
+  m.excitations.push_back({"pressure", 1e5, TimeFunction(Ricker{40, 0.03}),
+                           PressureTarget{Face::ZMax, {{0, 0, 0}, {2.0, 2.0, 0}}}});
+  m.end_time = 0.1;
+  m.outputs.energy_interval = 0.002;
+  testing::derive_time_step(m);
+  const RunOutcome out = run_in_memory(m);
+  EXPECT_LT(max_relative_residual(out.records.energy), 1e-12);
+}
+
 TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
   Model m = loaded_block(Geometry::Nonlinear);
   m.faces[int(Face::XMax)] = BoundaryKind::Absorbing;

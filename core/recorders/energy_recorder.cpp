@@ -7,12 +7,14 @@ namespace ldem {
 
 Status EnergyRecorder::after_step(const Simulation& sim, bool last_step) {
   const std::uint64_t n = sim.step_index();
-  if ((n + 1) % every_ != 0 && !last_step) return {};
+  const double t_half = (double(n) + 0.5) * sim.dt();  // where the balance closes
+  if (!clock_.due(t_half) && !last_step) return {};
+  clock_.mark(t_half);
   const EnergyLedger& l = sim.ledger();
   const double kinetic = sim.kinetic_energy();
   const double elastic = sim.mixed_elastic_energy();
   const double residual = l.external_work - (kinetic + elastic + l.damping + l.absorbed);
-  series_.time.push_back((double(n) + 0.5) * sim.dt());
+  series_.time.push_back(t_half);
   series_.kinetic.push_back(kinetic);
   series_.elastic.push_back(elastic);
   series_.damping.push_back(l.damping);

@@ -14,8 +14,8 @@ namespace ldem {
 class EnergyRecorder final : public Recorder {
  public:
   using Sink = std::function<void(const EnergySeries&, std::size_t sample)>;
-  EnergyRecorder(double interval, double dt, Sink on_sample)
-      : every_(steps_per_interval(interval, dt)), on_sample_(std::move(on_sample)) {}
+  EnergyRecorder(double interval, Sink on_sample)
+      : clock_(interval), on_sample_(std::move(on_sample)) {}
   Status after_step(const Simulation& sim, bool last_step) override;
   const EnergySeries& series() const { return series_; }
   EnergySeries take() { return std::move(series_); }
@@ -23,7 +23,7 @@ class EnergyRecorder final : public Recorder {
   double max_relative_residual() const;
 
  private:
-  std::uint64_t every_;
+  SampleClock clock_;
   Sink on_sample_;
   EnergySeries series_;
   double max_abs_residual_ = 0, max_work_ = 0;

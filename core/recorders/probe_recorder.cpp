@@ -11,8 +11,8 @@ RecordedNode record_node(const Lattice& lattice, const Vec3& point) {
 
 }  // namespace
 
-ProbeRecorder::ProbeRecorder(const Model& model, const Lattice& lattice, double dt)
-    : every_(steps_per_interval(model.outputs.probe_interval, dt)) {
+ProbeRecorder::ProbeRecorder(const Model& model, const Lattice& lattice)
+    : clock_(model.outputs.probe_interval) {
   for (const PointProbeModel& p : model.outputs.probes) {
     ProbeRecord r;
     r.name = p.name;
@@ -36,7 +36,7 @@ ProbeRecorder::ProbeRecorder(const Model& model, const Lattice& lattice, double 
 }
 
 void ProbeRecorder::before_step(const Simulation& sim) {
-  if (!samples(sim.step_index())) return;
+  if (!clock_.due(sim.time())) return;
   for (Watched& w : watched_) {
     const NodeState& s = sim.state().nodes(w.kind);
     w.v_old = {s.v[0][w.slot], s.v[1][w.slot], s.v[2][w.slot]};
@@ -44,8 +44,9 @@ void ProbeRecorder::before_step(const Simulation& sim) {
 }
 
 Status ProbeRecorder::after_step(const Simulation& sim, bool /*last_step*/) {
-  if (!samples(sim.step_index())) return {};
   const double t = sim.time();
+  if (!clock_.due(t)) return {};
+  clock_.mark(t);
   std::size_t w = 0;
   auto sample = [&](std::vector<std::array<double, 3>>& u, std::vector<std::array<double, 3>>& v) {
     const Watched& node = watched_[w++];

@@ -10,7 +10,7 @@ namespace ldem {
 
 class ProbeRecorder final : public Recorder {
  public:
-  ProbeRecorder(const Model& model, const Lattice& lattice, double dt);
+  ProbeRecorder(const Model& model, const Lattice& lattice);
   void before_step(const Simulation& sim) override;
   Status after_step(const Simulation& sim, bool last_step) override;
   std::vector<ProbeRecord> take_probes() { return std::move(probes_); }
@@ -22,8 +22,7 @@ class ProbeRecorder final : public Recorder {
     std::size_t slot;
     std::array<double, 3> v_old;
   };
-  bool samples(std::uint64_t n) const { return n % every_ == 0; }
-  std::uint64_t every_;
+  SampleClock clock_;
   std::vector<ProbeRecord> probes_;
   std::vector<LineRecord> lines_;
   std::vector<Watched> watched_;  // probes first, then each line's points

@@ -19,11 +19,23 @@ class Recorder {
   virtual Status after_step(const Simulation& sim, bool last_step) = 0;
 };
 
-/// Every `every` steps, counted from step 0, and never zero.
-inline std::uint64_t steps_per_interval(double interval, double dt) {
-  if (!(interval > 0)) return 1;
-  const double n = std::floor(interval / dt + 1e-9);
-  return n < 1 ? 1 : std::uint64_t(n);
-}
+/// When to sample a series with a fixed interval in simulated time,
+/// independent of the time step (SPEC 2.2): at the first step at or after
+/// each multiple of the interval, so the k-th sample is within one step of
+/// k * interval and the spacing never drifts. An interval <= 0 samples every step.
+class SampleClock {
+ public:
+  explicit SampleClock(double interval) : interval_(interval) {}
+  /// Whether time t (s) is due for a sample.
+  bool due(double t) const { return !(interval_ > 0) || t >= next_ - 1e-9 * interval_; }
+  /// Marks t as sampled; the next sample is due at the next multiple after it.
+  void mark(double t) {
+    if (interval_ > 0) next_ = (std::floor(t / interval_ + 1e-9) + 1) * interval_;
+  }
+
+ private:
+  double interval_;
+  double next_ = 0;
+};
 
 }  // namespace ldem

@@ -35,12 +35,12 @@ Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::st
     writer = std::move(w).value();
   }
 
-  EnergyRecorder energy(model.outputs.energy_interval, sim.dt(),
+  EnergyRecorder energy(model.outputs.energy_interval,
                         [&observer](const EnergySeries& s, std::size_t i) {
                           observer.on_energy({s.time[i], s.kinetic[i], s.elastic[i], s.damping[i],
                                               s.absorbed[i], s.external_work[i], s.residual[i]});
                         });
-  ProbeRecorder probes(model, sim.lattice(), sim.dt());
+  ProbeRecorder probes(model, sim.lattice());
   SnapshotRecorder snapshots(
       model.outputs.snapshot_times, sim.dt(), steps,
       [&writer](const Snapshot& s) { return writer ? writer->write_snapshot(s) : Status{}; });

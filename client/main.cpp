@@ -2,7 +2,10 @@
 // ldemctl: the command line of ldem. Parses, dispatches, maps outcomes to
 // the documented exit codes; the commands live in commands/.
 #include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <new>
 
 #include "commands/commands.hpp"
 #include "exit_codes.hpp"
@@ -27,6 +30,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "error: out of memory: the scenario needs more memory than this machine has "
+                 "(`ldemctl validate` prints the estimate)\n");
+    return kExitError;
   }
   return exit_code;
 }

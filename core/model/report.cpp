@@ -60,6 +60,18 @@ std::string format_report(const Model& model) {
   } else {
     out += "  lambda_min:   not derived (no excitation with a known highest frequency)\n";
   }
+  bool absorbing = false;
+  for (BoundaryKind kind : model.faces) absorbing |= kind == BoundaryKind::Absorbing;
+  if (absorbing) {
+    const AbsorbingLayerModel& layer = model.absorbing_layer;
+    if (layer.thickness > 0) {
+      append(out,
+             "  absorbing:    dashpots + damping layer %.3g m thick, peak %.3g 1/s, exponent %g\n",
+             layer.thickness, layer.peak_damping, layer.exponent);
+    } else {
+      out += "  absorbing:    dashpots only (no damping layer)\n";
+    }
+  }
   if (r.warnings.empty()) {
     out += "  warnings:     none\n";
   } else {

@@ -5,6 +5,8 @@
 // only for an otherwise valid scenario, since assembly needs a sound model.
 #include "model/validate.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -41,6 +43,12 @@ std::string sci(double v) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.3e", v);
   return buf;
+}
+
+// Physical memory of this machine in bytes, 0 if unknown.
+std::uint64_t physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? std::uint64_t(pages) * std::uint64_t(page) : 0;
 }
 
 std::string vec(const Vec3& v) { return "(" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + ")"; }
@@ -140,6 +148,21 @@ class Validator {
   Result<Model> run() {
     check_name();
     check_domain();
+    if (domain_ok_) {
+      // Validation assembles the lattice (about the run's own size): refuse a
+      // model this machine cannot hold before allocating anything for it.
+      const LatticeGrid g(model_.domain.nx, model_.domain.ny, model_.domain.nz);
+      const std::uint64_t needed = estimate_state_bytes(g);
+      const std::uint64_t available = physical_memory_bytes();
+      if (available > 0 && needed > available) {
+        return Status(StatusCode::kResourceExhausted,
+                      "the model needs about " + num(double(needed) / double(1ull << 30)) +
+                          " GiB (" + std::to_string(g.node_count()) +
+                          " nodes), more than this machine's " +
+                          num(double(available) / double(1ull << 30)) + " GiB",
+                      "MODEL_TOO_LARGE");
+      }
+    }
     check_materials();
     check_damping();
     check_ground_and_regions();
@@ -459,7 +482,10 @@ class Validator {
         }
       }
     }
-    check_body_connected();
+    if (std::any_of(s_.regions().begin(), s_.regions().end(),
+                    [](const v1::MaterialRegion& r) { return r.removed(); })) {
+      check_body_connected();
+    }
   }
 
   // Later regions override earlier ones (SPEC 2.6); a region that a later

@@ -4,6 +4,7 @@
 #include "model/validate.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -645,6 +646,20 @@ TEST(Validate, RemovedRegionMarksItsCellsAndKeepsTheRestConnected) {
   std::size_t removed = 0;
   for (std::uint16_t c : m->cell_material) removed += c == kRemovedCell;
   EXPECT_EQ(removed, 2u * 2 * 3);  // x cells 4, 5; y cells 0, 1; z cells 3, 4, 5
+}
+
+TEST(Validate, ModelLargerThanTheMachineIsResourceExhaustedBeforeAnythingIsAllocated) {
+  v1::Scenario s = small_valid();
+  // 5e8 cells, 1e9 nodes: under the lattice's index cap, far over 24 GiB.
+  s.mutable_domain()->set_cells_x(1000);
+  s.mutable_domain()->set_cells_y(1000);
+  s.mutable_domain()->set_cells_z(500);
+  const double machine = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  if (machine > 100e9) GTEST_SKIP() << "this machine could hold the model";
+  const auto m = validate(s);
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.status().code(), StatusCode::kResourceExhausted);
+  EXPECT_NE(m.status().message().find("GiB"), std::string::npos) << m.status().message();
 }
 
 }  // namespace ldem

@@ -203,7 +203,7 @@ void add_compare_command(CLI::App& app, const GlobalOptions& global, int& exit_c
       "compare", "Reduction ratio r_uz(x') of a barrier along a line probe of two runs (Eq. 20)");
   cmd->footer(
       "r_uz = max_t |u_z| with the barrier / max_t |u_z| without, per point; x' = x - ORIGIN.\n"
-      "Example:\n  ldemctl compare results/sim2_ground.h5 results/sim2_barrier.h5 --line surface "
+      "Example:\n  ldemctl compare results/sim2_baseline.h5 results/sim2_barrier.h5 --line surface "
       "--csv r_uz.csv\n  ldemctl --format json compare a.h5 b.h5 --origin 25 --window 5\n"
       "See docs/compare.md.");
   cmd->add_option("baseline", options->baseline, "Result file of the run without the barrier")

@@ -38,8 +38,8 @@ void add_validate_command(CLI::App& app, const GlobalOptions& global, int& exit_
   CLI::App* cmd = app.add_subcommand(
       "validate", "Check a scenario file and print what it derives, without running it");
   cmd->footer(
-      "Example:\n  ldemctl validate examples/sim1.textproto\n  ldemctl validate "
-      "examples/sim1.textproto -o json");
+      "Example:\n  ldemctl validate examples/sim1.textproto\n  ldemctl --format json validate "
+      "examples/sim1.textproto");
   cmd->add_option("scenario", options->scenario, "Scenario file (.textproto or .json)")->required();
   cmd->callback([options, &global, &exit_code] {
     const auto model = load_and_validate(options->scenario, global, exit_code);

@@ -12,28 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "support/ldemctl_runner.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;
-};
-
-/// Runs ldemctl; `output` is stdout, and stderr too when `with_stderr`.
-Outcome run_ldemctl(const std::string& args, bool with_stderr = true) {
-  Outcome o;
-  const std::string cmd =
-      std::string(LDEMCTL_PATH) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) o.output.append(buf, n);
-  const int status = pclose(p);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
+using Outcome = ldem::testing::CliOutcome;
+using ldem::testing::run_ldemctl;
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path);

@@ -13,26 +13,14 @@
 #include <string>
 #include <thread>
 
+#include "support/ldemctl_runner.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Outcome run_ldemctl(const std::string& args) {
-  Outcome o;
-  const std::string cmd = std::string(LDEMCTL_PATH) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) o.output.append(buf, n);
-  const int status = pclose(p);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
+using Outcome = ldem::testing::CliOutcome;
+using ldem::testing::run_ldemctl;
 
 class LdemctlTest : public ::testing::Test {
  protected:

@@ -36,6 +36,17 @@ class RunObserver {
   virtual void on_progress(const Progress& progress) { (void)progress; }
   virtual void on_energy(const EnergySample& sample) { (void)sample; }
   virtual void on_warning(std::string_view warning) { (void)warning; }
+  /// A checkpoint of the state after `step` steps is complete at `path`.
+  virtual void on_checkpoint(std::uint64_t step, const std::filesystem::path& path) {
+    (void)step;
+    (void)path;
+  }
+};
+
+/// Periodic checkpoints of a run (docs/checkpoints.md).
+struct CheckpointOptions {
+  std::filesystem::path path;   // written atomically (temp + fsync + rename); empty: no checkpoints
+  double interval_seconds = 0;  // wall-clock seconds between checkpoints; <= 0: none
 };
 
 struct RunRequest {
@@ -43,6 +54,9 @@ struct RunRequest {
   std::filesystem::path output;  // the result file; empty: keep results in memory only
   int threads = 0;               // 0: OpenMP's default
   double progress_interval_seconds = 0.5;
+  CheckpointOptions checkpoint;
+  /// A checkpoint of the same scenario to continue from; empty: start at t = 0.
+  std::filesystem::path resume_from;
 };
 
 struct RunOutcome {

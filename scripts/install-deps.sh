@@ -12,6 +12,7 @@ packages=(
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev
   libsqlite3-dev
+  libssl-dev
   libcli11-dev
   libomp-dev
   libbenchmark-dev

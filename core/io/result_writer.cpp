@@ -784,6 +784,59 @@ Status ResultWriter::write_snapshot(const Snapshot& snapshot) {
   return {};
 }
 
+Result<Snapshot> ResultWriter::read_snapshot(std::uint64_t index) const {
+  (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (file_ < 0 || index >= snapshot_count_) {
+    return about(final_path_, Status(StatusCode::kFailedPrecondition,
+                                     "no snapshot " + std::to_string(index) + " to read back (" +
+                                         std::to_string(snapshot_count_) + " written, file " +
+                                         (file_ < 0 ? "closed)" : "open)")));
+  }
+  auto read_row = [&](const std::string& path, hid_t memory_type, void* into,
+                      const std::vector<hsize_t>& row_dims) -> Status {
+    Handle dataset(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!dataset.valid()) {
+      return h5_error("cannot open dataset " + path);
+    }
+    std::vector<hsize_t> start{index}, count{1};
+    count.insert(count.end(), row_dims.begin(), row_dims.end());
+    start.resize(count.size(), 0);
+    Handle file_space(H5Dget_space(dataset.get()), H5Sclose);
+    if (!file_space.valid() || H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(),
+                                                   nullptr, count.data(), nullptr) < 0) {
+      return h5_error("cannot select a row of dataset " + path);
+    }
+    Result<Handle> memory_space = make_space(count, nullptr);
+    if (!memory_space.ok()) {
+      return memory_space.status();
+    }
+    if (H5Dread(dataset.get(), memory_type, memory_space->get(), file_space.get(), H5P_DEFAULT,
+                into) < 0) {
+      return h5_error("cannot read dataset " + path);
+    }
+    return {};
+  };
+  Snapshot snapshot;
+  Status status = read_row("snapshots/time", H5T_NATIVE_DOUBLE, &snapshot.time, {});
+  if (status.ok()) {
+    status = read_row("snapshots/step", H5T_NATIVE_UINT64, &snapshot.step, {});
+  }
+  for (const SnapshotField& field : kSnapshotFields) {
+    if (!status.ok()) {
+      break;
+    }
+    // The table's member pointers are const; `snapshot` itself is not.
+    auto& values = const_cast<std::vector<double>&>(snapshot.*field.values);
+    values.resize(3 * (field.corner ? grid_.corner_count() : grid_.centre_count()));
+    status = read_row(std::string("snapshots/") + field.name, H5T_NATIVE_DOUBLE, values.data(),
+                      snapshot_row(grid_, field.corner));
+  }
+  if (!status.ok()) {
+    return about(final_path_, std::move(status));
+  }
+  return snapshot;
+}
+
 Status ResultWriter::finish(const RunInfo& info, const RunRecords& records) {
   (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (file_ < 0) {

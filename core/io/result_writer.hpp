@@ -46,6 +46,11 @@ class ResultWriter {
   /// (kInvalidArgument otherwise, and nothing is appended).
   Status write_snapshot(const Snapshot& snapshot);
 
+  /// Reads back snapshot `index` (< snapshot_count()) from the open file, for
+  /// a checkpoint (a killed run loses the temporary file). kFailedPrecondition
+  /// when the file is closed or the index is out of range.
+  Result<Snapshot> read_snapshot(std::uint64_t index) const;
+
   /// Writes /energy, /probes, /lines and /run, closes and fsyncs the file,
   /// renames it to the final path (atomically replacing an existing file) and
   /// fsyncs the directory. kInvalidArgument (records of the wrong shape, probe

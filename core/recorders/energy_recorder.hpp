@@ -17,6 +17,8 @@ class EnergyRecorder final : public Recorder {
   EnergyRecorder(double interval, Sink on_sample)
       : clock_(interval), on_sample_(std::move(on_sample)) {}
   Status after_step(const Simulation& sim, bool last_step) override;
+  void save(CheckpointWriter& out) const override;
+  void restore(CheckpointReader& in) override;
   const EnergySeries& series() const { return series_; }
   EnergySeries take() { return std::move(series_); }
   /// max |residual| / max external work, over the samples so far.

@@ -67,4 +67,51 @@ Status ProbeRecorder::after_step(const Simulation& sim, bool /*last_step*/) {
   return {};
 }
 
+// The v_old copies are not stored: before_step() takes them afresh before
+// every after_step() that reads them. Names and nodes come from the model.
+void ProbeRecorder::save(CheckpointWriter& out) const {
+  out.put_scalar("probes/next_due", clock_.next_due());
+  for (std::size_t i = 0; i < probes_.size(); ++i) {
+    const std::string prefix = "probes/" + std::to_string(i) + "/";
+    out.put_string(prefix + "name", probes_[i].name);
+    out.put(prefix + "time", probes_[i].time);
+    out.put(prefix + "displacement", probes_[i].displacement);
+    out.put(prefix + "velocity", probes_[i].velocity);
+  }
+  for (std::size_t i = 0; i < lines_.size(); ++i) {
+    const std::string prefix = "lines/" + std::to_string(i) + "/";
+    out.put_string(prefix + "name", lines_[i].name);
+    out.put(prefix + "time", lines_[i].time);
+    out.put(prefix + "displacement", lines_[i].displacement);
+    out.put(prefix + "velocity", lines_[i].velocity);
+  }
+}
+
+void ProbeRecorder::restore(CheckpointReader& in) {
+  clock_.resume_at(in.read_scalar<double>("probes/next_due"));
+  auto check_name = [&in](const std::string& prefix, const std::string& expected) {
+    const std::string stored = in.read_string(prefix + "name");
+    if (in.status().ok() && stored != expected) {
+      in.fail(Status(StatusCode::kDataLoss,
+                     "checkpoint " + in.path().string() + ": " + prefix + " is '" + stored +
+                         "', expected '" + expected + "'",
+                     "CHECKPOINT_CORRUPT"));
+    }
+  };
+  for (std::size_t i = 0; i < probes_.size(); ++i) {
+    const std::string prefix = "probes/" + std::to_string(i) + "/";
+    check_name(prefix, probes_[i].name);
+    in.read(prefix + "time", probes_[i].time);
+    in.read(prefix + "displacement", probes_[i].displacement);
+    in.read(prefix + "velocity", probes_[i].velocity);
+  }
+  for (std::size_t i = 0; i < lines_.size(); ++i) {
+    const std::string prefix = "lines/" + std::to_string(i) + "/";
+    check_name(prefix, lines_[i].name);
+    in.read(prefix + "time", lines_[i].time);
+    in.read(prefix + "displacement", lines_[i].displacement);
+    in.read(prefix + "velocity", lines_[i].velocity);
+  }
+}
+
 }  // namespace ldem

@@ -13,6 +13,8 @@ class ProbeRecorder final : public Recorder {
   ProbeRecorder(const Model& model, const Lattice& lattice);
   void before_step(const Simulation& sim) override;
   Status after_step(const Simulation& sim, bool last_step) override;
+  void save(CheckpointWriter& out) const override;
+  void restore(CheckpointReader& in) override;
   std::vector<ProbeRecord> take_probes() { return std::move(probes_); }
   std::vector<LineRecord> take_lines() { return std::move(lines_); }
 

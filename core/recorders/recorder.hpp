@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "common/status.hpp"
+#include "io/checkpoint.hpp"
 #include "solver/simulation.hpp"
 
 namespace ldem {
@@ -17,6 +18,13 @@ class Recorder {
   virtual void before_step(const Simulation& sim) { (void)sim; }
   /// After compute_step() of step n: u = u^n, u_next = u^{n+1}, v = v^{n+1/2}.
   virtual Status after_step(const Simulation& sim, bool last_step) = 0;
+  /// Between steps: stores everything the recorder holds that a resumed run
+  /// needs to continue bit for bit (series so far, sample clocks), under names
+  /// that start with the recorder's own prefix.
+  virtual void save(CheckpointWriter& out) const = 0;
+  /// Restores what save() stored into a recorder made for the same model
+  /// (errors are kept in `in`).
+  virtual void restore(CheckpointReader& in) = 0;
 };
 
 /// When to sample a series with a fixed interval in simulated time,
@@ -32,6 +40,9 @@ class SampleClock {
   void mark(double t) {
     if (interval_ > 0) next_ = (std::floor(t / interval_ + 1e-9) + 1) * interval_;
   }
+  /// When the next sample is due (s), for a checkpoint, and setting it back.
+  double next_due() const { return next_; }
+  void resume_at(double next_due) { next_ = next_due; }
 
  private:
   double interval_;

@@ -54,4 +54,22 @@ Status SnapshotRecorder::after_step(const Simulation& sim, bool /*last_step*/) {
   return sink_(snap);
 }
 
+// The v_old copies are not stored: before_step() takes them afresh before
+// every after_step() that reads them.
+void SnapshotRecorder::save(CheckpointWriter& out) const {
+  out.put_scalar("snapshot_recorder/next", std::uint64_t(next_));
+}
+
+void SnapshotRecorder::restore(CheckpointReader& in) {
+  const auto next = in.read_scalar<std::uint64_t>("snapshot_recorder/next");
+  if (in.status().ok() && next > steps_.size()) {
+    in.fail(Status(StatusCode::kDataLoss,
+                   "checkpoint " + in.path().string() + ": snapshot " + std::to_string(next) +
+                       " is next, but the scenario asks for " + std::to_string(steps_.size()),
+                   "CHECKPOINT_CORRUPT"));
+    return;
+  }
+  next_ = std::size_t(next);
+}
+
 }  // namespace ldem

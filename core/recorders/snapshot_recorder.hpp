@@ -16,6 +16,12 @@ class SnapshotRecorder final : public Recorder {
   SnapshotRecorder(const std::vector<double>& times, double dt, std::uint64_t steps, Sink sink);
   void before_step(const Simulation& sim) override;
   Status after_step(const Simulation& sim, bool last_step) override;
+  /// Stores only which snapshot is next: the snapshots taken so far live in
+  /// the result writer, and run() carries them (see run/run_checkpoint.hpp).
+  void save(CheckpointWriter& out) const override;
+  void restore(CheckpointReader& in) override;
+  /// Snapshots taken so far.
+  std::size_t taken() const { return next_; }
 
  private:
   bool due(std::uint64_t n) const { return next_ < steps_.size() && steps_[next_] == n; }

@@ -6,11 +6,13 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 
 #include "io/result_writer.hpp"
 #include "recorders/energy_recorder.hpp"
 #include "recorders/probe_recorder.hpp"
 #include "recorders/snapshot_recorder.hpp"
+#include "run/run_checkpoint.hpp"
 #include "solver/simulation.hpp"
 
 namespace ldem {
@@ -45,13 +47,43 @@ Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::st
       model.outputs.snapshot_times, sim.dt(), steps,
       [&writer](const Snapshot& s) { return writer ? writer->write_snapshot(s) : Status{}; });
   Recorder* recorders[] = {&energy, &probes, &snapshots};
+  std::uint64_t first_step = 0;
+  if (!request.resume_from.empty()) {
+    Status s = resume_run(request.resume_from, sim, recorders, writer.get());
+    if (!s.ok()) return s;
+    first_step = sim.step_index();
+    logger->info("run {}: resumed from {} at step {}", model.name, request.resume_from.string(),
+                 first_step);
+  }
+  const bool checkpoints =
+      !request.checkpoint.path.empty() && request.checkpoint.interval_seconds > 0;
+  std::optional<std::uint64_t> checkpointed_step;
+  auto save_checkpoint = [&]() -> Status {
+    if (checkpointed_step == sim.step_index()) return {};
+    const auto begin = Clock::now();
+    Result<std::uint64_t> bytes =
+        save_run_checkpoint(request.checkpoint.path, sim, recorders, writer.get());
+    if (!bytes.ok()) return bytes.status();
+    logger->info("run {}: checkpoint at step {}: {:.1f} MB in {:.3f} s", model.name,
+                 sim.step_index(), double(bytes.value()) / 1e6,
+                 std::chrono::duration<double>(Clock::now() - begin).count());
+    checkpointed_step = sim.step_index();
+    observer.on_checkpoint(sim.step_index(), request.checkpoint.path);
+    return {};
+  };
 
   logger->info("run {}: {} nodes, {} bars, dt = {:.4g} s, {} steps, {} threads", model.name,
                model.report.nodes, model.report.bars, sim.dt(), steps, omp_get_max_threads());
   const auto loop_start = Clock::now();
   auto last_progress = loop_start;
-  for (std::uint64_t n = 0; n < steps; ++n) {
+  auto last_checkpoint = loop_start;
+  for (std::uint64_t n = first_step; n < steps; ++n) {
     if (stop.stop_requested()) {
+      // A last checkpoint, so that a run stopped for a shutdown loses nothing.
+      if (checkpoints) {
+        Status s = save_checkpoint();
+        if (!s.ok()) return s;
+      }
       return Status(StatusCode::kCancelled, "run cancelled at step " + std::to_string(n));
     }
     for (Recorder* r : recorders) r->before_step(sim);
@@ -72,10 +104,17 @@ Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::st
       p.time = sim.time();
       p.end_time = model.end_time;
       p.fraction = double(n + 1) / double(steps);
-      p.steps_per_second = wall > 0 ? double(n + 1) / wall : 0;
+      p.steps_per_second = wall > 0 ? double(n + 1 - first_step) / wall : 0;
       p.bar_updates_per_second = p.steps_per_second * double(model.report.bars);
       p.eta_seconds = p.steps_per_second > 0 ? double(steps - n - 1) / p.steps_per_second : 0;
       observer.on_progress(p);
+    }
+    if (checkpoints && n + 1 < steps &&
+        std::chrono::duration<double>(now - last_checkpoint).count() >=
+            request.checkpoint.interval_seconds) {
+      Status s = save_checkpoint();
+      if (!s.ok()) return s;
+      last_checkpoint = Clock::now();
     }
   }
   const double loop_seconds = std::chrono::duration<double>(Clock::now() - loop_start).count();
@@ -87,7 +126,7 @@ Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::st
   out.info.end_time = sim.time();
   out.info.threads = omp_get_max_threads();
   out.info.bar_updates_per_second =
-      loop_seconds > 0 ? double(steps) * double(model.report.bars) / loop_seconds : 0;
+      loop_seconds > 0 ? double(steps - first_step) * double(model.report.bars) / loop_seconds : 0;
   out.info.max_relative_residual = energy.max_relative_residual();
   out.info.geometry = model.geometry == Geometry::Nonlinear ? "nonlinear" : "linearised";
   out.records.energy = energy.take();

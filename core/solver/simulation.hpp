@@ -17,6 +17,7 @@ struct EnergyLedger {
   double external_work = 0;  // by forces and prescribed displacements
   double damping = 0;        // dissipated by mass-proportional damping
   double absorbed = 0;       // dissipated by the boundary dashpots and absorbing layer
+  double fracture = 0;       // dissipated by bar damage (SPEC 2.3)
 };
 
 struct SimulationOptions {
@@ -43,6 +44,8 @@ class Simulation {
   /// arrays must have the lattice's slot counts and zero ghosts.
   void set_state(State state) { state_ = std::move(state); }
   const EnergyLedger& ledger() const { return ledger_; }
+  /// Replaces the ledger's integrals (a resumed run).
+  void set_ledger(const EnergyLedger& ledger) { ledger_ = ledger; }
   double dt() const { return dt_; }
   std::uint64_t step_index() const { return state_.step; }
   double time() const { return double(state_.step) * dt_; }

@@ -4,6 +4,7 @@
 // (STYLE 2.5); the layout is docs/results.md.
 #include "io/result_writer.hpp"
 
+#include "io/derived_writer.hpp"
 #include "io/hdf5_handle.hpp"
 
 #include <fcntl.h>
@@ -407,6 +408,27 @@ std::string utc_now_iso8601() {
   return text;
 }
 
+/// /stages: name, start and end time of each loading stage (one unnamed
+/// stage for a scenario without stages).
+Status write_stages(hid_t file, const std::vector<StageModel>& stages) {
+  Result<Handle> group = make_group(file, "stages");
+  if (!group.ok()) {
+    return group.status();
+  }
+  std::vector<std::string> names;
+  std::vector<double> start, end;
+  for (const StageModel& s : stages) {
+    names.push_back(s.name);
+    start.push_back(s.start_time);
+    end.push_back(s.end_time);
+  }
+  const hsize_t n = stages.size();
+  LDEM_WRITER_RETURN_IF_ERROR(write_strings(group->get(), "name", names, false));
+  LDEM_WRITER_RETURN_IF_ERROR(
+      write_dataset(group->get(), "start_time", start.data(), {n}, "s", Storage::kContiguous));
+  return write_dataset(group->get(), "end_time", end.data(), {n}, "s", Storage::kContiguous);
+}
+
 Status write_header(hid_t file, const Model& model, const Lattice& lattice) {
   LDEM_WRITER_RETURN_IF_ERROR(string_attribute(file, "software", "ldem"));
   LDEM_WRITER_RETURN_IF_ERROR(string_attribute(file, "software_version", LDEM_VERSION));
@@ -485,7 +507,7 @@ Status write_header(hid_t file, const Model& model, const Lattice& lattice) {
     LDEM_WRITER_RETURN_IF_ERROR(
         write_dataset(m, "damping_ratio", damping.data(), {count}, "1", Storage::kContiguous));
   }
-
+  LDEM_WRITER_RETURN_IF_ERROR(write_stages(file, model.stages));
   return create_snapshots(file, lattice.grid);
 }
 
@@ -504,7 +526,8 @@ Status check_records(const RunRecords& records) {
   const EnergySeries& e = records.energy;
   const std::size_t n = e.time.size();
   if (e.kinetic.size() != n || e.elastic.size() != n || e.damping.size() != n ||
-      e.absorbed.size() != n || e.external_work.size() != n || e.residual.size() != n) {
+      e.absorbed.size() != n || e.external_work.size() != n || e.residual.size() != n ||
+      e.fracture.size() != n) {
     return invalid("energy series have different lengths");
   }
   std::set<std::string> names;
@@ -545,12 +568,13 @@ Status write_energy(hid_t file, const EnergySeries& e) {
     return group.status();
   }
   const std::vector<hsize_t> dims{e.time.size()};
-  const std::array<std::pair<const char*, const std::vector<double>*>, 7> series{{
+  const std::array<std::pair<const char*, const std::vector<double>*>, 8> series{{
       {"time", &e.time},
       {"kinetic", &e.kinetic},
       {"elastic", &e.elastic},
       {"damping", &e.damping},
       {"absorbed", &e.absorbed},
+      {"fracture", &e.fracture},
       {"external_work", &e.external_work},
       {"residual", &e.residual},
   }};
@@ -623,6 +647,35 @@ Status write_lines(hid_t file, const std::vector<LineRecord>& lines) {
         write_dataset(g, "velocity", flat(l.velocity), {n, points, 3}, "m/s", Storage::kSeries));
   }
   return {};
+}
+
+/// /damage: one row per damageable bar (docs/results.md); absent without damage.
+Status write_damage(hid_t file, const DamageRecord& d) {
+  if (d.empty()) return {};
+  Result<Handle> group = make_group(file, "damage");
+  if (!group.ok()) {
+    return group.status();
+  }
+  const hid_t g = group->get();
+  const hsize_t n = d.family.size();
+  constexpr Storage kStore = Storage::kCompressed;
+  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "dissipated_energy", d.dissipated));
+  LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "family", d.family.data(), {n}, "1", kStore));
+  LDEM_WRITER_RETURN_IF_ERROR(
+      write_dataset(g, "start_node", d.start_node.data(), {n, 3}, "1", kStore));
+  LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "midpoint", d.midpoint.data(), {n, 3}, "m", kStore));
+  LDEM_WRITER_RETURN_IF_ERROR(
+      write_dataset(g, "fracture_energy", d.fracture_energy.data(), {n}, "J/m^2", kStore));
+  LDEM_WRITER_RETURN_IF_ERROR(
+      write_dataset(g, "fracture_area", d.fracture_area.data(), {n}, "m^2", kStore));
+  LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "peak_strain", d.peak_strain.data(), {n}, "1", kStore));
+  LDEM_WRITER_RETURN_IF_ERROR(
+      write_dataset(g, "rupture_strain", d.rupture_strain.data(), {n}, "1", kStore));
+  LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "max_strain", d.max_strain.data(), {n}, "1", kStore));
+  LDEM_WRITER_RETURN_IF_ERROR(
+      write_dataset(g, "stiffness_ratio", d.stiffness_ratio.data(), {n}, "1", kStore));
+  LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "broken", d.broken.data(), {n}, "1", kStore));
+  return write_dataset(g, "break_time", d.break_time.data(), {n}, "s", kStore);
 }
 
 Status write_run(hid_t file, const RunInfo& info) {
@@ -853,7 +906,13 @@ Status ResultWriter::finish(const RunInfo& info, const RunRecords& records) {
     status = write_lines(file_, records.lines);
   }
   if (status.ok()) {
+    status = write_damage(file_, records.damage);
+  }
+  if (status.ok()) {
     status = write_run(file_, info);
+  }
+  if (status.ok()) {
+    status = write_derived(file_, records.derived);
   }
   if (!status.ok()) {
     close_file();

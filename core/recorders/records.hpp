@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/derived_products.hpp"
 #include "lattice/lattice_grid.hpp"
 #include "model/model.hpp"
 
@@ -14,10 +15,11 @@ namespace ldem {
 
 /// The energy balance (J) sampled at half steps t_{n+1/2}: kinetic from
 /// v^{n+1/2}, elastic in the mixed form of u^n and u^{n+1}; the integrals
-/// (damping, absorbed, external work) summed over the steps so far.
-/// residual = external_work - (kinetic + elastic + damping + absorbed).
+/// (damping, absorbed, fracture, external work) summed over the steps so far.
+/// residual = external_work - (kinetic + elastic + damping + absorbed + fracture).
 struct EnergySeries {
   std::vector<double> time, kinetic, elastic, damping, absorbed, external_work, residual;
+  std::vector<double> fracture;  // dissipated by bar damage
   std::size_t size() const { return time.size(); }
 };
 
@@ -68,10 +70,30 @@ struct RunInfo {
   std::string geometry;              // "nonlinear" or "linearised"
 };
 
+/// The bars' damage at the end of the run (SPEC 2.3), one entry per bar of a
+/// damageable material, ordered by family, then start slot. Bar directions
+/// and lengths follow from the family (docs/results.md).
+struct DamageRecord {
+  std::vector<std::uint8_t> family;          // BarFamily
+  std::vector<std::uint32_t> start_node;     // (i, j, k) of the start node, 3 per bar
+  std::vector<double> midpoint;              // m, 3 per bar
+  std::vector<double> fracture_energy;       // N/m: G_f realised by the bar
+  std::vector<double> fracture_area;         // m^2: A* times the bar's share (boundary bars)
+  std::vector<double> peak_strain, rupture_strain;  // eps_p, eps_r
+  std::vector<double> max_strain;            // kappa: the largest tensile strain reached
+  std::vector<double> stiffness_ratio;       // E_secant / E_intact: the damage index
+  std::vector<std::uint8_t> broken;          // 1 once kappa >= eps_r
+  std::vector<double> break_time;            // s; NaN for bars that did not break
+  double dissipated = 0;                     // J: sum of the bars' fracture energy so far
+  bool empty() const { return family.empty(); }
+};
+
 struct RunRecords {
   EnergySeries energy;
+  DamageRecord damage;
   std::vector<ProbeRecord> probes;
   std::vector<LineRecord> lines;
+  DerivedProducts derived;  // computed from the above at the end of the run
 };
 
 }  // namespace ldem

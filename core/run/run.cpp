@@ -8,7 +8,10 @@
 #include <memory>
 #include <optional>
 
+#include "analysis/derive_products.hpp"
 #include "io/result_writer.hpp"
+#include "io/xdmf_sidecar.hpp"
+#include "recorders/damage_record.hpp"
 #include "recorders/energy_recorder.hpp"
 #include "recorders/probe_recorder.hpp"
 #include "recorders/snapshot_recorder.hpp"
@@ -40,7 +43,8 @@ Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::st
   EnergyRecorder energy(model.outputs.energy_interval,
                         [&observer](const EnergySeries& s, std::size_t i) {
                           observer.on_energy({s.time[i], s.kinetic[i], s.elastic[i], s.damping[i],
-                                              s.absorbed[i], s.external_work[i], s.residual[i]});
+                                              s.absorbed[i], s.external_work[i], s.residual[i],
+                                              s.fracture[i]});
                         });
   ProbeRecorder probes(model, sim.lattice());
   SnapshotRecorder snapshots(
@@ -132,11 +136,17 @@ Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::st
   out.records.energy = energy.take();
   out.records.probes = probes.take_probes();
   out.records.lines = probes.take_lines();
+  out.records.damage = record_damage(sim);
+  out.records.derived = derive_products(model, out.records);
   out.info.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (writer) {
     Status s = writer->finish(out.info, out.records);
     if (!s.ok()) return s;
     out.result_path = request.output;
+    // The sidecar only describes the finished file: its failure is a warning.
+    if (Status x = write_xdmf_sidecar(request.output); !x.ok()) {
+      observer.on_warning(x.message());
+    }
   }
   logger->info("run {}: done in {:.2f} s ({:.3g} bar updates/s), max energy residual {:.2e}",
                model.name, out.info.wall_seconds, out.info.bar_updates_per_second,

@@ -70,6 +70,11 @@ struct Lattice {
   std::array<AlignedVector<float>, kBarFamilyCount> stiffness;
   /// N/m: the full stiffness of a bar of each family in the ground material.
   std::array<double, kBarFamilyCount> reference_stiffness{};
+  /// The bilinear law's strain thresholds eps_p and eps_r of each bar, indexed
+  /// like `stiffness`; +infinity for bars that never damage (and empty slots).
+  /// Empty arrays when no material has damage (SPEC 2.3).
+  std::array<AlignedVector<float>, kBarFamilyCount> peak_strain, rupture_strain;
+  bool has_damage() const { return !peak_strain[0].empty(); }
   std::vector<Dashpot> dashpots;
   /// Sorted by slot; the springs of centre row r are
   /// [mirror_spring_row_begin[r], mirror_spring_row_begin[r + 1]).

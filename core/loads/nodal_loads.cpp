@@ -43,7 +43,8 @@ NodalLoads build_nodal_loads(const Model& model, const Lattice& lattice) {
               loads.prescribed.push_back(
                   {{node.kind, std::uint32_t(g.slot(node)), std::uint8_t(t.axis)},
                    e,
-                   t.release_time.value_or(std::numeric_limits<double>::infinity())});
+                   t.release_time.value_or(std::numeric_limits<double>::infinity()),
+                   ex.active_from});
             },
             [&](const PointForceTarget& t) {
               add_force(lattice.nearest_node(t.point), int(t.axis), e, ex.amplitude);

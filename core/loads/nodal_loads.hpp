@@ -30,11 +30,13 @@ struct ForcedDof {
   std::int32_t prescribed = -1;
 };
 
-/// A DOF whose displacement follows amplitude * f(t) (m) until release_time.
+/// A DOF whose displacement follows the excitation (m) from its stage's
+/// start until release_time.
 struct PrescribedDof {
   Dof dof;
   std::uint32_t excitation = 0;
   double release_time = 0;  // s; +infinity when never released
+  double start_time = 0;    // s: the start of its stage
 };
 
 struct NodalLoads {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <variant>
@@ -47,12 +48,23 @@ struct DomainModel {
   }
 };
 
+/// A material's bar damage (SPEC 2.3): Hillerborg's bilinear law with a
+/// per-bar specific fracture energy G_f from a correlated Weibull field.
+struct DamageModel {
+  double mean_fracture_energy = 0;  // N/m: mu_Gf
+  double fracture_energy_cv = 0;    // CV_Gf
+  double characteristic_length = 0;  // m: d_eq (given, or Eq. 12 from eps_p)
+  Vec3 correlation_length;           // m: L_cx, L_cy, L_cz
+  std::uint64_t seed = 0;
+};
+
 struct MaterialModel {
   std::string name;
   double young_modulus = 0;  // Pa
   double poisson_ratio = 0;
   double density = 0;        // kg/m^3
   double damping_ratio = 0;  // true ratio at f_p (after the convention is applied)
+  std::optional<DamageModel> damage = std::nullopt;  // none: elastic bars
 
   double p_wave_speed() const;         // m/s, Eq. 14
   double s_wave_speed() const;         // m/s, Eq. 15
@@ -88,6 +100,23 @@ struct ExcitationModel {
   double amplitude = 0;  // m, N or Pa by target
   TimeFunction time_function;
   std::variant<PrescribedDisplacementTarget, PointForceTarget, PressureTarget> target;
+  /// s: the window of its stage, [active_from, active_until); the time
+  /// function runs from active_from. Without stages: [0, infinity).
+  double active_from = 0;
+  double active_until = std::numeric_limits<double>::infinity();
+  std::uint32_t stage = 0;  // index into Model::stages (0 without stages)
+
+  /// The time function's value at time t (s) of the run: zero outside the
+  /// stage, else f(t - active_from).
+  double value(double t) const {
+    return t >= active_from && t < active_until ? time_function(t - active_from) : 0.0;
+  }
+};
+
+/// One loading stage, in run time.
+struct StageModel {
+  std::string name;
+  double start_time = 0, end_time = 0;  // s
 };
 
 struct ConstraintModel {
@@ -125,6 +154,16 @@ struct ModelReport {
   double lambda_min = 0;    // m: slowest Rayleigh speed / highest frequency of the excitations
   double cells_per_wavelength = 0;
   double highest_frequency = 0;  // Hz: of the excitations' time functions (0 if none has one)
+  /// Per damageable material, what Eq. 7-13 derive (SPEC 4: printed so users see them).
+  struct Damage {
+    std::string material;
+    double characteristic_length = 0;  // m: d_eq
+    double peak_strain = 0;            // eps_p of a bar with the mean G_f
+    double rupture_strain_longitudinal = 0, rupture_strain_diagonal = 0;  // eps_r of such bars
+    double area_ratio_longitudinal = 0, area_ratio_diagonal = 0;          // A*/A
+    double weibull_shape = 0, weibull_scale = 0;                          // gamma, beta (N/m)
+  };
+  std::vector<Damage> damage;
   std::vector<std::string> warnings;
 };
 
@@ -143,7 +182,9 @@ struct Model {
   std::array<BoundaryKind, 6> faces{};  // indexed by Face
   AbsorbingLayerModel absorbing_layer;  // in front of every absorbing face
   double reference_frequency = 0;       // Hz: f_p
+  /// Every stage's excitations, in stage order (one implicit stage without stages).
   std::vector<ExcitationModel> excitations;
+  std::vector<StageModel> stages;  // at least one after validation
   std::vector<ConstraintModel> constraints;
   double end_time = 0;  // s
   std::optional<double> fixed_dt;

@@ -72,6 +72,21 @@ std::string format_report(const Model& model) {
       out += "  absorbing:    dashpots only (no damping layer)\n";
     }
   }
+  for (const ModelReport::Damage& dmg : r.damage) {
+    out += "  damage of " + dmg.material + ":\n";
+    append(out,
+           "        d_eq = %.4g m, eps_p = %.4g (mean G_f), Weibull shape %.4g, scale %.4g N/m\n"
+           "        eps_r = %.4g longitudinal (A*/A = %.3f), %.4g diagonal (A*/A = %.3f)\n",
+           dmg.characteristic_length, dmg.peak_strain, dmg.weibull_shape, dmg.weibull_scale,
+           dmg.rupture_strain_longitudinal, dmg.area_ratio_longitudinal,
+           dmg.rupture_strain_diagonal, dmg.area_ratio_diagonal);
+  }
+  if (model.stages.size() > 1 || (model.stages.size() == 1 && !model.stages[0].name.empty())) {
+    append(out, "  stages (%zu):\n", model.stages.size());
+    for (const StageModel& st : model.stages) {
+      append(out, "    - %s: %g..%g s\n", st.name.c_str(), st.start_time, st.end_time);
+    }
+  }
   if (r.warnings.empty()) {
     out += "  warnings:     none\n";
   } else {

@@ -22,6 +22,8 @@
 
 #include "io/scenario_file.hpp"
 #include "lattice/absorbing_layer.hpp"
+#include "lattice/bar_strength.hpp"
+#include "lattice/fracture_energy_field.hpp"
 #include "lattice/lattice.hpp"
 #include "solver/memory_estimate.hpp"
 #include "solver/stable_step.hpp"
@@ -32,6 +34,8 @@ namespace {
 constexpr std::array<const char*, 3> kAxisNames{"x", "y", "z"};
 // Steps beyond 2^53 cannot be counted exactly in a double time.
 constexpr double kMaxSteps = 9007199254740992.0;
+// CV_Gf above 10 means a Weibull shape below 0.23: almost every bar at zero strength.
+constexpr double kMaxFractureEnergyCv = 10.0;
 
 std::string num(double v) {
   char buf[48];
@@ -370,17 +374,56 @@ class Validator {
       }
       positive(path + ".density", p.density());
       non_negative(path + ".damping_ratio", p.damping_ratio());
-      if (p.has_damage()) {
-        add(path + ".damage", "damage is not yet implemented; remove the damage block");
-      }
       MaterialModel m;
       m.name = p.name();
       m.young_modulus = p.young_modulus();
       m.poisson_ratio = p.poisson_ratio();
       m.density = p.density();
       m.damping_ratio = p.damping_ratio();
+      if (p.has_damage()) m.damage = check_damage(path + ".damage", p.damage(), p.young_modulus());
       model_.materials.push_back(std::move(m));
     }
+  }
+
+  DamageModel check_damage(const std::string& path, const v1::DamageParameters& p,
+                           double young_modulus) {
+    DamageModel d;
+    d.mean_fracture_energy = p.mean_fracture_energy();
+    d.fracture_energy_cv = p.fracture_energy_cv();
+    d.seed = p.seed();
+    const bool mean_ok = positive(path + ".mean_fracture_energy", p.mean_fracture_energy());
+    if (positive(path + ".fracture_energy_cv", p.fracture_energy_cv()) &&
+        p.fracture_energy_cv() > kMaxFractureEnergyCv) {
+      add(path + ".fracture_energy_cv",
+          "must be at most " + num(kMaxFractureEnergyCv) +
+              " (beyond it the Weibull shape is below 0.23: almost every bar at zero strength), "
+              "got " +
+              num(p.fracture_energy_cv()));
+    }
+    switch (p.characteristic_case()) {
+      case v1::DamageParameters::kCharacteristicLength:
+        if (positive(path + ".characteristic_length", p.characteristic_length())) {
+          d.characteristic_length = p.characteristic_length();
+        }
+        break;
+      case v1::DamageParameters::kPeakStrain:
+        // Eq. 12: eps_p = sqrt(mu_Gf / (E d_eq)).
+        if (positive(path + ".peak_strain", p.peak_strain()) && mean_ok && young_modulus > 0) {
+          d.characteristic_length =
+              p.mean_fracture_energy() / (young_modulus * p.peak_strain() * p.peak_strain());
+        }
+        break;
+      case v1::DamageParameters::CHARACTERISTIC_NOT_SET:
+        add(path + ".characteristic",
+            "must be set: characteristic_length (d_eq, m) or peak_strain (eps_p, Eq. 12)");
+        break;
+    }
+    const v1::Vec3& lc = p.correlation_length();
+    positive(path + ".correlation_length.x", lc.x());
+    positive(path + ".correlation_length.y", lc.y());
+    positive(path + ".correlation_length.z", lc.z());
+    d.correlation_length = to_vec(lc);
+    return d;
   }
 
   void check_damping() {
@@ -833,11 +876,53 @@ class Validator {
     }
   }
 
+  // The excitations of the implicit single stage, or of each stage in turn,
+  // with their windows in run time (SPEC 2.5).
   void check_excitations() {
-    for (int i = 0; i < s_.excitations_size(); ++i) {
-      const v1::Excitation& x = s_.excitations(i);
-      const std::string path = at("excitations", i);
+    if (s_.stages_size() == 0) {
+      model_.stages.push_back({"", 0, std::numeric_limits<double>::infinity()});
+      for (int i = 0; i < s_.excitations_size(); ++i) {
+        check_excitation(at("excitations", i), s_.excitations(i), 0);
+      }
+      return;
+    }
+    if (s_.excitations_size() > 0) {
+      add("excitations", "must be empty when stages are given (" +
+                             std::to_string(s_.excitations_size()) +
+                             " found): put them in the stage they belong to");
+    }
+    std::map<std::string, int> names;
+    double start = 0;
+    for (int i = 0; i < s_.stages_size(); ++i) {
+      const v1::Stage& st = s_.stages(i);
+      const std::string path = at("stages", i);
+      if (st.name().empty()) {
+        add(path + ".name", "must not be empty");
+      } else if (!is_identifier(st.name(), true)) {
+        add(path + ".name", "must match [A-Za-z0-9_.-]+, got " + quoted(st.name()));
+      } else if (const auto [it, fresh] = names.emplace(st.name(), i); !fresh) {
+        add(path + ".name", "duplicates " + at("stages", it->second) + ".name " + quoted(st.name()));
+      }
+      const bool ok = positive(path + ".duration", st.duration());
+      const double duration = ok ? st.duration() : 0;
+      model_.stages.push_back({st.name(), start, start + duration});
+      for (int j = 0; j < st.excitations_size(); ++j) {
+        check_excitation(at(path + ".excitations", j), st.excitations(j),
+                         static_cast<std::uint32_t>(i));
+      }
+      start += duration;
+    }
+    stages_total_ = start;
+  }
+
+  void check_excitation(const std::string& path, const v1::Excitation& x, std::uint32_t stage) {
+    const StageModel& window = model_.stages[stage];
+    {
       ExcitationModel e;
+      e.stage = stage;
+      e.active_from = window.start_time;
+      e.active_until = s_.stages_size() > 0 ? window.end_time
+                                            : std::numeric_limits<double>::infinity();
       e.name = x.name();
       e.amplitude = x.amplitude();
       finite_value(path + ".amplitude", x.amplitude());
@@ -859,6 +944,12 @@ class Validator {
             t.release_time = pd.release_time();
           } else if (tf) {
             t.release_time = tf->end_time();  // none for a Ricker wavelet or a constant
+          }
+          if (s_.stages_size() > 0) {
+            // Stage times are relative; a staged node is released at its stage's end at the latest.
+            const double stage_length = window.end_time - window.start_time;
+            t.release_time = window.start_time + std::min(t.release_time.value_or(stage_length),
+                                                          stage_length);
           }
           e.target = t;
           break;
@@ -882,6 +973,7 @@ class Validator {
           break;
       }
       model_.excitations.push_back(std::move(e));
+      excitation_paths_.push_back(path);
     }
   }
 
@@ -920,8 +1012,19 @@ class Validator {
 
   void check_time() {
     const v1::TimeControl& t = s_.time();
-    end_time_ok_ = positive("time.end_time", t.end_time());
-    model_.end_time = t.end_time();
+    if (s_.stages_size() > 0) {
+      const double e = t.end_time();
+      if (e != 0 && !(std::abs(e - stages_total_) <= 1e-9 * stages_total_)) {
+        add("time.end_time", "must be 0 or the stages' total duration " + num(stages_total_) +
+                                 " s when stages are given, got " + num(e));
+      }
+      end_time_ok_ = stages_total_ > 0;
+      model_.end_time = stages_total_;
+    } else {
+      end_time_ok_ = positive("time.end_time", t.end_time());
+      model_.end_time = t.end_time();
+      model_.stages.front().end_time = model_.end_time;
+    }
     if (t.has_fixed_dt()) {
       positive("time.fixed_dt", t.fixed_dt());
       model_.fixed_dt = t.fixed_dt();
@@ -1043,7 +1146,7 @@ class Validator {
     std::map<std::pair<std::size_t, int>, int> driven;  // (slot + kind, axis) -> excitation
     for (std::size_t i = 0; i < model_.excitations.size(); ++i) {
       const ExcitationModel& e = model_.excitations[i];
-      const std::string path = at("excitations", static_cast<int>(i));
+      const std::string& path = excitation_paths_[i];
       if (const auto* pd = std::get_if<PrescribedDisplacementTarget>(&e.target)) {
         const NodeRef n = lattice.nearest_node(pd->point);
         const int a = static_cast<int>(pd->axis);
@@ -1062,7 +1165,7 @@ class Validator {
         const std::pair<std::size_t, int> key{slot * 2 + static_cast<std::size_t>(n.kind), a};
         if (const auto [it, fresh] = driven.emplace(key, static_cast<int>(i)); !fresh) {
           add(path + ".prescribed_displacement.point",
-              "drives the same node (" + node + ") and axis as " + at("excitations", it->second));
+              "drives the same node (" + node + ") and axis as " + excitation_paths_[it->second]);
         }
       } else if (const auto* pf = std::get_if<PointForceTarget>(&e.target)) {
         const NodeRef n = lattice.nearest_node(pf->point);
@@ -1129,6 +1232,37 @@ class Validator {
     return est.dt_limit;
   }
 
+  // SPEC 4: print what Eq. 7-13 derive, and warn where eps_r <= eps_p (cells
+  // too large for the material: the softening branch vanishes).
+  void derive_damage_report(const std::vector<bool>& used) {
+    for (std::size_t i = 0; i < model_.materials.size(); ++i) {
+      const MaterialModel& m = model_.materials[i];
+      if (!m.damage || !used[i]) continue;
+      const DamageModel& d = *m.damage;
+      const BarDamageConstants c =
+          bar_damage_constants(m, d.characteristic_length, model_.domain.cell_size);
+      const WeibullParameters w = weibull_from_mean_cv(d.mean_fracture_energy, d.fracture_energy_cv);
+      ModelReport::Damage r;
+      r.material = m.name;
+      r.characteristic_length = d.characteristic_length;
+      r.peak_strain = std::sqrt(d.mean_fracture_energy / (m.young_modulus * d.characteristic_length));
+      r.rupture_strain_longitudinal = r.peak_strain * c.rupture_factor_longitudinal;
+      r.rupture_strain_diagonal = r.peak_strain * c.rupture_factor_diagonal;
+      r.area_ratio_longitudinal = c.area_ratio_longitudinal;
+      r.area_ratio_diagonal = c.area_ratio_diagonal;
+      r.weibull_shape = w.shape;
+      r.weibull_scale = w.scale;
+      const double worst = std::min(c.rupture_factor_longitudinal, c.rupture_factor_diagonal);
+      if (worst <= 1) {
+        warn(at("materials", int(i)) + " (" + m.name + "): eps_r <= eps_p (eps_r / eps_p = " +
+             num(worst) + " = d_eq (A*/A) (2/L)): cells of " + num(model_.domain.cell_size) +
+             " m are too large for d_eq = " + num(d.characteristic_length) +
+             " m; its bars break at eps_p with no softening and dissipate more than G_f A*");
+      }
+      model_.report.damage.push_back(std::move(r));
+    }
+  }
+
   void derive_report(const Lattice& lattice, double dt_limit) {
     ModelReport& r = model_.report;
     const LatticeGrid& g = lattice.grid;
@@ -1165,6 +1299,7 @@ class Validator {
       }
     }
 
+    derive_damage_report(used);
     if (model_.excitations.empty()) {
       warn("no excitations: nothing drives the model, which stays at rest");
     }
@@ -1204,6 +1339,8 @@ class Validator {
   std::vector<FieldViolation> violations_;
   bool domain_ok_ = false;
   bool end_time_ok_ = false;
+  double stages_total_ = 0;                  // s: the sum of the stages' durations
+  std::vector<std::string> excitation_paths_;  // field path of each model_.excitations entry
   std::map<std::string, std::uint16_t> material_index_;
 };
 

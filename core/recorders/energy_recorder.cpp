@@ -13,12 +13,14 @@ Status EnergyRecorder::after_step(const Simulation& sim, bool last_step) {
   const EnergyLedger& l = sim.ledger();
   const double kinetic = sim.kinetic_energy();
   const double elastic = sim.mixed_elastic_energy();
-  const double residual = l.external_work - (kinetic + elastic + l.damping + l.absorbed);
+  const double residual =
+      l.external_work - (kinetic + elastic + l.damping + l.absorbed + l.fracture);
   series_.time.push_back(t_half);
   series_.kinetic.push_back(kinetic);
   series_.elastic.push_back(elastic);
   series_.damping.push_back(l.damping);
   series_.absorbed.push_back(l.absorbed);
+  series_.fracture.push_back(l.fracture);
   series_.external_work.push_back(l.external_work);
   series_.residual.push_back(residual);
   max_abs_residual_ = std::max(max_abs_residual_, std::abs(residual));
@@ -46,6 +48,7 @@ void EnergyRecorder::save(CheckpointWriter& out) const {
   out.put("energy/elastic", series_.elastic);
   out.put("energy/damping", series_.damping);
   out.put("energy/absorbed", series_.absorbed);
+  out.put("energy/fracture", series_.fracture);
   out.put("energy/external_work", series_.external_work);
   out.put("energy/residual", series_.residual);
   out.put_scalar("energy/max_abs_residual", max_abs_residual_);
@@ -59,6 +62,7 @@ void EnergyRecorder::restore(CheckpointReader& in) {
   in.read("energy/elastic", series_.elastic);
   in.read("energy/damping", series_.damping);
   in.read("energy/absorbed", series_.absorbed);
+  in.read("energy/fracture", series_.fracture);
   in.read("energy/external_work", series_.external_work);
   in.read("energy/residual", series_.residual);
   max_abs_residual_ = in.read_scalar<double>("energy/max_abs_residual");

@@ -26,6 +26,7 @@ struct Progress {
 struct EnergySample {
   double time = 0;                                                                              // s
   double kinetic = 0, elastic = 0, damping = 0, absorbed = 0, external_work = 0, residual = 0;  // J
+  double fracture = 0;  // J: dissipated by bar damage
 };
 
 /// Callbacks on the run thread, between steps, at most once per energy

@@ -9,6 +9,9 @@
 
 #include <omp.h>
 
+#include "solver/bar_elongation.hpp"
+#include "solver/family_rows.hpp"
+
 #include <cmath>
 #include <initializer_list>
 #include <vector>
@@ -22,13 +25,21 @@ struct Row {
   const double* z;
 };
 
+struct Bars {
+  const float* k;  // stiffness ratio
+  const float* w;  // tension ratio (damage)
+};
+
 // A bar end seen from node A: the bar vector X = (SX, SY, SZ) * h points
 // from A to B. Nonlinear: the axial force k (l - L0) along the current bar,
 // with l^2 - L0^2 = 2 X.du + du.du so that small strains keep their digits.
-template <bool kNonlinear, int SX, int SY, int SZ>
-inline void add_bar_end(double kb, double h, double l0, double inv_l0_sq, double ax, double ay,
-                        double az, double bx, double by, double bz, double& fx, double& fy,
-                        double& fz) {
+// With damage, a bar in tension has the secant stiffness w k (bar_law.hpp);
+// the sign test uses operands that are exact negations at the two ends, so
+// both ends agree.
+template <bool kNonlinear, bool kDamage, int SX, int SY, int SZ>
+inline void add_bar_end(double kb, double w, double h, double l0, double inv_l0_sq, double ax,
+                        double ay, double az, double bx, double by, double bz, double& fx,
+                        double& fy, double& fz) {
   const double x0 = SX * h, x1 = SY * h, x2 = SZ * h;
   const double dux = bx - ax, duy = by - ay, duz = bz - az;
   if constexpr (kNonlinear) {
@@ -36,29 +47,18 @@ inline void add_bar_end(double kb, double h, double l0, double inv_l0_sq, double
     const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double stretch =
         2.0 * (x0 * dux + x1 * duy + x2 * duz) + (dux * dux + duy * duy + duz * duz);
+    if constexpr (kDamage) kb *= stretch > 0 ? w : 1.0;
     const double s = kb * stretch / ((l + l0) * l);
     fx += s * dx;
     fy += s * dy;
     fz += s * dz;
   } else {
-    const double s = kb * (x0 * dux + x1 * duy + x2 * duz) * inv_l0_sq;
+    const double projection = x0 * dux + x1 * duy + x2 * duz;
+    if constexpr (kDamage) kb *= projection > 0 ? w : 1.0;
+    const double s = kb * projection * inv_l0_sq;
     fx += s * x0;
     fy += s * x1;
     fz += s * x2;
-  }
-}
-
-// The elongation e = l - L0 of a bar, for the energy.
-template <bool kNonlinear>
-inline double elongation(double x0, double x1, double x2, double l0, double dux, double duy,
-                         double duz) {
-  if constexpr (kNonlinear) {
-    const double dx = x0 + dux, dy = x1 + duy, dz = x2 + duz;
-    const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
-    return (2.0 * (x0 * dux + x1 * duy + x2 * duz) + (dux * dux + duy * duy + duz * duz)) /
-           (l + l0);
-  } else {
-    return (x0 * dux + x1 * duy + x2 * duz) / l0;
   }
 }
 
@@ -66,11 +66,12 @@ inline double elongation(double x0, double x1, double x2, double l0, double dux,
 class RowAccess {
  public:
   RowAccess(const Lattice& lattice, const std::array<AlignedVector<double>, 3>& corner_u,
-            const std::array<AlignedVector<double>, 3>& centre_u)
+            const std::array<AlignedVector<double>, 3>& centre_u, const BarDamageState& damage)
       : lat_(lattice),
         g_(lattice.grid),
         cu_(corner_u),
         zu_(centre_u),
+        damage_(damage),
         zero_u_(g_.row_stride + 8, 0.0),
         zero_k_(g_.row_stride + 8, 0.0f),
         zeros_(zero_u_.data()) {}
@@ -86,21 +87,29 @@ class RowAccess {
     const std::size_t o = g_.centre_row(j, k) * g_.row_stride;
     return {zu_[0].data() + o, zu_[1].data() + o, zu_[2].data() + o};
   }
-  const float* corner_stiffness(int family, long j, long k) const {
-    if (j < 0 || k < 0 || j > long(g_.ny) || k > long(g_.nz)) return zero_floats();
-    return lat_.stiffness[family].data() + g_.corner_row(j, k) * g_.row_stride;
+  // The bars of a family starting in a row: stiffness ratios and, with
+  // damage, tension ratios, both at slot 0.
+  Bars corner_bars(int family, long j, long k) const {
+    if (j < 0 || k < 0 || j > long(g_.ny) || k > long(g_.nz)) return {zero_floats(), zero_floats()};
+    const std::size_t o = g_.corner_row(j, k) * g_.row_stride;
+    return {lat_.stiffness[family].data() + o, tension_ratio(family, o)};
   }
-  const float* centre_stiffness(int family, long j, long k) const {
-    if (j < 0 || k < 0 || j >= long(g_.ny) || k >= long(g_.nz)) return zero_floats();
-    return lat_.stiffness[family].data() + g_.centre_row(j, k) * g_.row_stride;
+  Bars centre_bars(int family, long j, long k) const {
+    if (j < 0 || k < 0 || j >= long(g_.ny) || k >= long(g_.nz)) return {zero_floats(), zero_floats()};
+    const std::size_t o = g_.centre_row(j, k) * g_.row_stride;
+    return {lat_.stiffness[family].data() + o, tension_ratio(family, o)};
   }
 
  private:
   const float* zero_floats() const { return zero_k_.data(); }
+  const float* tension_ratio(int family, std::size_t offset) const {
+    return damage_.enabled() ? damage_.tension_ratio[family].data() + offset : zero_floats();
+  }
   const Lattice& lat_;
   const LatticeGrid& g_;
   const std::array<AlignedVector<double>, 3>& cu_;
   const std::array<AlignedVector<double>, 3>& zu_;
+  const BarDamageState& damage_;
   std::vector<double> zero_u_;  // the displacement of nodes beyond the box
   std::vector<float> zero_k_;   // the stiffness of bars beyond the box
   const double* zeros_;
@@ -108,24 +117,31 @@ class RowAccess {
 
 Row shift(Row r, long offset) { return {r.x + offset, r.y + offset, r.z + offset}; }
 
-// One bar family seen from a row of nodes: element i of `k` and of `b` belong
-// to the bar of node i and its other end.
+// One bar family seen from a row of nodes: element i of `k`, `w` and `b`
+// belong to the bar of node i and its other end.
 struct Ends {
   const float* k;
+  const float* w;
   Row b;
   double k_reference;
 };
 
-template <bool kNL, int SX, int SY, int SZ>
+Ends ends(Bars bars, long offset, Row b, double k_reference) {
+  return {bars.k + offset, bars.w + offset, b, k_reference};
+}
+
+template <bool kNL, bool kDmg, int SX, int SY, int SZ>
 inline void add_end(const Ends& e, std::size_t i, double h, double l0, double ax, double ay,
                     double az, double& fx, double& fy, double& fz) {
-  add_bar_end<kNL, SX, SY, SZ>(e.k_reference * static_cast<double>(e.k[i]), h, l0, 1.0 / (l0 * l0),
-                               ax, ay, az, e.b.x[i], e.b.y[i], e.b.z[i], fx, fy, fz);
+  add_bar_end<kNL, kDmg, SX, SY, SZ>(e.k_reference * static_cast<double>(e.k[i]),
+                                     kDmg ? static_cast<double>(e.w[i]) : 1.0, h, l0,
+                                     1.0 / (l0 * l0), ax, ay, az, e.b.x[i], e.b.y[i], e.b.z[i], fx,
+                                     fy, fz);
 }
 
 // Forces on the nx + 1 corner nodes of row (j, k), into f[0..nx], in one
 // fused pass: the 14 bar ends of each node accumulate in registers.
-template <bool kNL>
+template <bool kNL, bool kDmg>
 void gather_corner_row(const Lattice& lat, const RowAccess& rows, long j, long k, double* fx,
                        double* fy, double* fz) {
   const std::size_t n = lat.grid.nx + 1;
@@ -134,41 +150,41 @@ void gather_corner_row(const Lattice& lat, const RowAccess& rows, long j, long k
   const Row row = rows.corner(j, k);
   const Row self = shift(row, 1);
   // Edge bars: +x (own slot), -x (slot of i-1); +y, -y; +z, -z.
-  const float* kx = rows.corner_stiffness(kEdgeX, j, k);
+  const Bars bx = rows.corner_bars(kEdgeX, j, k);
   const Ends e[6] = {
-      {kx + 1, shift(row, 2), ref[kEdgeX]},
-      {kx, row, ref[kEdgeX]},
-      {rows.corner_stiffness(kEdgeY, j, k) + 1, shift(rows.corner(j + 1, k), 1), ref[kEdgeY]},
-      {rows.corner_stiffness(kEdgeY, j - 1, k) + 1, shift(rows.corner(j - 1, k), 1), ref[kEdgeY]},
-      {rows.corner_stiffness(kEdgeZ, j, k) + 1, shift(rows.corner(j, k + 1), 1), ref[kEdgeZ]},
-      {rows.corner_stiffness(kEdgeZ, j, k - 1) + 1, shift(rows.corner(j, k - 1), 1), ref[kEdgeZ]},
+      ends(bx, 1, shift(row, 2), ref[kEdgeX]),
+      ends(bx, 0, row, ref[kEdgeX]),
+      ends(rows.corner_bars(kEdgeY, j, k), 1, shift(rows.corner(j + 1, k), 1), ref[kEdgeY]),
+      ends(rows.corner_bars(kEdgeY, j - 1, k), 1, shift(rows.corner(j - 1, k), 1), ref[kEdgeY]),
+      ends(rows.corner_bars(kEdgeZ, j, k), 1, shift(rows.corner(j, k + 1), 1), ref[kEdgeZ]),
+      ends(rows.corner_bars(kEdgeZ, j, k - 1), 1, shift(rows.corner(j, k - 1), 1), ref[kEdgeZ]),
   };
   // Corner (i,j,k) is end D of the diagonal from centre (i-ox, j-oy, k-oz);
   // from the corner the bar points to that centre: (1 - 2 o) h per axis.
   Ends d[8];
   for (int D = 0; D < 8; ++D) {
     const int ox = D & 1, oy = (D >> 1) & 1, oz = (D >> 2) & 1;
-    d[D] = {rows.centre_stiffness(kDiagonal0 + D, j - oy, k - oz) + 1 - ox,
-            shift(rows.centre(j - oy, k - oz), 1 - ox), ref[kDiagonal0 + D]};
+    d[D] = ends(rows.centre_bars(kDiagonal0 + D, j - oy, k - oz), 1 - ox,
+                shift(rows.centre(j - oy, k - oz), 1 - ox), ref[kDiagonal0 + D]);
   }
 #pragma omp simd
   for (std::size_t i = 0; i < n; ++i) {
     const double ax = self.x[i], ay = self.y[i], az = self.z[i];
     double gx = 0, gy = 0, gz = 0;
-    add_end<kNL, 2, 0, 0>(e[0], i, h, l, ax, ay, az, gx, gy, gz);
-    add_end<kNL, -2, 0, 0>(e[1], i, h, l, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 0, 2, 0>(e[2], i, h, l, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 0, -2, 0>(e[3], i, h, l, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 0, 0, 2>(e[4], i, h, l, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 0, 0, -2>(e[5], i, h, l, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 1, 1, 1>(d[0], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, -1, 1, 1>(d[1], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 1, -1, 1>(d[2], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, -1, -1, 1>(d[3], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 1, 1, -1>(d[4], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, -1, 1, -1>(d[5], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 1, -1, -1>(d[6], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, -1, -1, -1>(d[7], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 2, 0, 0>(e[0], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, -2, 0, 0>(e[1], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 0, 2, 0>(e[2], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 0, -2, 0>(e[3], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 0, 0, 2>(e[4], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 0, 0, -2>(e[5], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 1, 1, 1>(d[0], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, -1, 1, 1>(d[1], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 1, -1, 1>(d[2], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, -1, -1, 1>(d[3], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 1, 1, -1>(d[4], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, -1, 1, -1>(d[5], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 1, -1, -1>(d[6], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, -1, -1, -1>(d[7], i, h, ld, ax, ay, az, gx, gy, gz);
     fx[i] = gx;
     fy[i] = gy;
     fz[i] = gz;
@@ -176,7 +192,7 @@ void gather_corner_row(const Lattice& lat, const RowAccess& rows, long j, long k
 }
 
 // Forces on the nx centre nodes of row (j, k), into f[0..nx-1].
-template <bool kNL>
+template <bool kNL, bool kDmg>
 void gather_centre_row(const Lattice& lat, const RowAccess& rows, long j, long k, double* fx,
                        double* fy, double* fz) {
   const std::size_t n = lat.grid.nx;
@@ -188,38 +204,36 @@ void gather_centre_row(const Lattice& lat, const RowAccess& rows, long j, long k
   Ends d[8];
   for (int D = 0; D < 8; ++D) {
     const int ox = D & 1, oy = (D >> 1) & 1, oz = (D >> 2) & 1;
-    d[D] = {rows.centre_stiffness(kDiagonal0 + D, j, k) + 1,
-            shift(rows.corner(j + oy, k + oz), 1 + ox), ref[kDiagonal0 + D]};
+    d[D] = ends(rows.centre_bars(kDiagonal0 + D, j, k), 1,
+                shift(rows.corner(j + oy, k + oz), 1 + ox), ref[kDiagonal0 + D]);
   }
-  const float* kx = rows.centre_stiffness(kCentreX, j, k);
+  const Bars bx = rows.centre_bars(kCentreX, j, k);
   const Ends e[6] = {
-      {kx + 1, shift(row, 2), ref[kCentreX]},
-      {kx, row, ref[kCentreX]},
-      {rows.centre_stiffness(kCentreY, j, k) + 1, shift(rows.centre(j + 1, k), 1), ref[kCentreY]},
-      {rows.centre_stiffness(kCentreY, j - 1, k) + 1, shift(rows.centre(j - 1, k), 1),
-       ref[kCentreY]},
-      {rows.centre_stiffness(kCentreZ, j, k) + 1, shift(rows.centre(j, k + 1), 1), ref[kCentreZ]},
-      {rows.centre_stiffness(kCentreZ, j, k - 1) + 1, shift(rows.centre(j, k - 1), 1),
-       ref[kCentreZ]},
+      ends(bx, 1, shift(row, 2), ref[kCentreX]),
+      ends(bx, 0, row, ref[kCentreX]),
+      ends(rows.centre_bars(kCentreY, j, k), 1, shift(rows.centre(j + 1, k), 1), ref[kCentreY]),
+      ends(rows.centre_bars(kCentreY, j - 1, k), 1, shift(rows.centre(j - 1, k), 1), ref[kCentreY]),
+      ends(rows.centre_bars(kCentreZ, j, k), 1, shift(rows.centre(j, k + 1), 1), ref[kCentreZ]),
+      ends(rows.centre_bars(kCentreZ, j, k - 1), 1, shift(rows.centre(j, k - 1), 1), ref[kCentreZ]),
   };
 #pragma omp simd
   for (std::size_t i = 0; i < n; ++i) {
     const double ax = self.x[i], ay = self.y[i], az = self.z[i];
     double gx = 0, gy = 0, gz = 0;
-    add_end<kNL, -1, -1, -1>(d[0], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 1, -1, -1>(d[1], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, -1, 1, -1>(d[2], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 1, 1, -1>(d[3], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, -1, -1, 1>(d[4], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 1, -1, 1>(d[5], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, -1, 1, 1>(d[6], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 1, 1, 1>(d[7], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 2, 0, 0>(e[0], i, h, l, ax, ay, az, gx, gy, gz);
-    add_end<kNL, -2, 0, 0>(e[1], i, h, l, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 0, 2, 0>(e[2], i, h, l, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 0, -2, 0>(e[3], i, h, l, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 0, 0, 2>(e[4], i, h, l, ax, ay, az, gx, gy, gz);
-    add_end<kNL, 0, 0, -2>(e[5], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, -1, -1, -1>(d[0], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 1, -1, -1>(d[1], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, -1, 1, -1>(d[2], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 1, 1, -1>(d[3], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, -1, -1, 1>(d[4], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 1, -1, 1>(d[5], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, -1, 1, 1>(d[6], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 1, 1, 1>(d[7], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 2, 0, 0>(e[0], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, -2, 0, 0>(e[1], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 0, 2, 0>(e[2], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 0, -2, 0>(e[3], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 0, 0, 2>(e[4], i, h, l, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 0, 0, -2>(e[5], i, h, l, ax, ay, az, gx, gy, gz);
     fx[i] = gx;
     fy[i] = gy;
     fz[i] = gz;
@@ -309,26 +323,26 @@ void for_each_row(const LatticeGrid& g, PerRow&& per_row) {
   }
 }
 
-template <bool kNL>
+template <bool kNL, bool kDmg>
 void gather_row(const Lattice& lat, const RowAccess& rows, NodeKind kind, long j, long k,
                 double* fx, double* fy, double* fz) {
   if (kind == NodeKind::Corner) {
-    gather_corner_row<kNL>(lat, rows, j, k, fx, fy, fz);
+    gather_corner_row<kNL, kDmg>(lat, rows, j, k, fx, fy, fz);
   } else {
-    gather_centre_row<kNL>(lat, rows, j, k, fx, fy, fz);
+    gather_centre_row<kNL, kDmg>(lat, rows, j, k, fx, fy, fz);
   }
 }
 
-template <bool kNL>
+template <bool kNL, bool kDmg>
 StepDissipation integrate_step_impl(const Lattice& lat, const NodeCoefficients& cc,
                                     const NodeCoefficients& zc, State& state, double dt) {
   const LatticeGrid& g = lat.grid;
-  const RowAccess rows(lat, state.corners.u, state.centres.u);
+  const RowAccess rows(lat, state.corners.u, state.centres.u, state.damage);
   // One partial sum per row, added in row order afterwards: the same bits
   // whatever the thread count.
   std::vector<StepDissipation> corner_sums(g.corner_rows()), centre_sums(g.centre_rows());
   for_each_row(g, [&](NodeKind kind, long j, long k, long r, double* fx, double* fy, double* fz) {
-    gather_row<kNL>(lat, rows, kind, j, k, fx, fy, fz);
+    gather_row<kNL, kDmg>(lat, rows, kind, j, k, fx, fy, fz);
     const std::size_t offset = std::size_t(r) * g.row_stride + 1;
     if (kind == NodeKind::Corner) {
       corner_sums[r] = update_any_row(g.nx + 1, offset, cc, state.corners, dt, fx, fy, fz);
@@ -346,16 +360,16 @@ StepDissipation integrate_step_impl(const Lattice& lat, const NodeCoefficients& 
   return total;
 }
 
-template <bool kNL>
+template <bool kNL, bool kDmg>
 void internal_forces_impl(const Lattice& lat, const State& state, ForceField& cf, ForceField& zf) {
   const LatticeGrid& g = lat.grid;
   for (int a = 0; a < 3; ++a) {
     cf[a].assign(g.corner_slots(), 0.0);
     zf[a].assign(g.centre_slots(), 0.0);
   }
-  const RowAccess rows(lat, state.corners.u, state.centres.u);
+  const RowAccess rows(lat, state.corners.u, state.centres.u, state.damage);
   for_each_row(g, [&](NodeKind kind, long j, long k, long r, double* fx, double* fy, double* fz) {
-    gather_row<kNL>(lat, rows, kind, j, k, fx, fy, fz);
+    gather_row<kNL, kDmg>(lat, rows, kind, j, k, fx, fy, fz);
     ForceField& out = kind == NodeKind::Corner ? cf : zf;
     const std::size_t n = kind == NodeKind::Corner ? g.nx + 1 : g.nx;
     const std::size_t offset = std::size_t(r) * g.row_stride + 1;
@@ -372,36 +386,19 @@ void internal_forces_impl(const Lattice& lat, const State& state, ForceField& cf
 template <bool kNL>
 double family_energy(const Lattice& lat, int family, const State& state, bool mixed) {
   const LatticeGrid& g = lat.grid;
-  const bool starts_at_corner = family <= kEdgeZ;
-  const NodeState& from = starts_at_corner ? state.corners : state.centres;
-  const bool end_is_corner = family <= kEdgeZ || family >= kDiagonal0;
-  const NodeState& to = end_is_corner ? state.corners : state.centres;
+  const NodeState& from = family_starts_at_corner(family) ? state.corners : state.centres;
+  const NodeState& to = family_ends_at_corner(family) ? state.corners : state.centres;
   const Vec3 x = lat.bar_vector(family);
   const double l0 = std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
-  const long rows = long(starts_at_corner ? g.corner_rows() : g.centre_rows());
-  const std::uint32_t row_len = starts_at_corner ? g.ny + 1 : g.ny;
-  const std::size_t n = starts_at_corner ? g.nx + 1 : g.nx;
+  const long rows = family_row_count(g, family);
+  const bool damaged = state.damage.enabled();
   std::vector<double> sums(rows, 0.0);
 #pragma omp parallel for schedule(static)
   for (long r = 0; r < rows; ++r) {
-    const long j = r % row_len, k = r / row_len;
-    long ej = j, ek = k, ei = 0;
-    if (family == kEdgeX || family == kCentreX) ei = 1;
-    if (family == kEdgeY || family == kCentreY) ej += 1;
-    if (family == kEdgeZ || family == kCentreZ) ek += 1;
-    if (family >= kDiagonal0) {
-      const int d = family - kDiagonal0;
-      ei = d & 1;
-      ej += (d >> 1) & 1;
-      ek += (d >> 2) & 1;
-    }
-    const bool end_row_exists = end_is_corner ? (ej <= long(g.ny) && ek <= long(g.nz))
-                                              : (ej < long(g.ny) && ek < long(g.nz));
-    if (!end_row_exists) continue;
-    const std::size_t start = std::size_t(r) * g.row_stride + 1;
-    const std::size_t end =
-        (end_is_corner ? g.corner_row(ej, ek) : g.centre_row(ej, ek)) * g.row_stride + 1 + ei;
+    const FamilyRow row = family_row(g, family, r);
+    const std::size_t start = row.start, end = row.end, n = row.count;
     const float* k_bar = lat.stiffness[family].data() + start;
+    const float* w_bar = damaged ? state.damage.tension_ratio[family].data() + start : k_bar;
     double sum = 0.0;
     // Slots without a bar have zero stiffness and finite (ghost) displacements.
 #pragma omp simd reduction(+ : sum)
@@ -414,7 +411,9 @@ double family_energy(const Lattice& lat, int family, const State& state, bool mi
                                                  to.u_next[1][end + i] - from.u_next[1][start + i],
                                                  to.u_next[2][end + i] - from.u_next[2][start + i])
                                : e_u;
-      sum += 0.5 * lat.reference_stiffness[family] * double(k_bar[i]) * e_u * e_w;
+      // With damage, the secant stiffness of the force the step used (tension at u).
+      const double w = damaged && e_u > 0 ? double(w_bar[i]) : 1.0;
+      sum += 0.5 * lat.reference_stiffness[family] * double(k_bar[i]) * w * e_u * e_w;
     }
     sums[r] = sum;
   }
@@ -428,19 +427,26 @@ double family_energy(const Lattice& lat, int family, const State& state, bool mi
 StepDissipation integrate_step(const Lattice& lattice, const NodeCoefficients& corner_coefficients,
                                const NodeCoefficients& centre_coefficients, State& state, double dt,
                                Geometry geometry) {
-  return geometry == Geometry::Nonlinear
-             ? integrate_step_impl<true>(lattice, corner_coefficients, centre_coefficients, state,
-                                         dt)
-             : integrate_step_impl<false>(lattice, corner_coefficients, centre_coefficients, state,
-                                          dt);
+  const bool nl = geometry == Geometry::Nonlinear, damage = state.damage.enabled();
+  const auto& cc = corner_coefficients;
+  const auto& zc = centre_coefficients;
+  if (damage) {
+    return nl ? integrate_step_impl<true, true>(lattice, cc, zc, state, dt)
+              : integrate_step_impl<false, true>(lattice, cc, zc, state, dt);
+  }
+  return nl ? integrate_step_impl<true, false>(lattice, cc, zc, state, dt)
+            : integrate_step_impl<false, false>(lattice, cc, zc, state, dt);
 }
 
 void internal_forces(const Lattice& lattice, const State& state, Geometry geometry,
                      ForceField& corner_forces, ForceField& centre_forces) {
-  if (geometry == Geometry::Nonlinear) {
-    internal_forces_impl<true>(lattice, state, corner_forces, centre_forces);
+  const bool nl = geometry == Geometry::Nonlinear;
+  if (state.damage.enabled()) {
+    nl ? internal_forces_impl<true, true>(lattice, state, corner_forces, centre_forces)
+       : internal_forces_impl<false, true>(lattice, state, corner_forces, centre_forces);
   } else {
-    internal_forces_impl<false>(lattice, state, corner_forces, centre_forces);
+    nl ? internal_forces_impl<true, false>(lattice, state, corner_forces, centre_forces)
+       : internal_forces_impl<false, false>(lattice, state, corner_forces, centre_forces);
   }
 }
 

@@ -11,6 +11,8 @@
 
 #include <cmath>
 
+#include "lattice/bar_strength.hpp"
+#include "solver/damage_update.hpp"
 #include "solver/lattice_kernel.hpp"
 
 namespace ldem {
@@ -48,7 +50,7 @@ void set_up_coefficients(const NodeTable& table, const std::vector<Dashpot>& das
 }  // namespace
 
 bool Simulation::prescribed_active(const PrescribedDof& p, double t_next) {
-  return t_next <= p.release_time * (1 + 1e-12);
+  return t_next >= p.start_time * (1 - 1e-12) && t_next <= p.release_time * (1 + 1e-12);
 }
 
 Simulation::Simulation(const Model& model, Lattice lattice)
@@ -60,11 +62,14 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const Model& model,
     return Status(StatusCode::kFailedPrecondition, "model has no time step: validate it first");
   }
   if (options.threads > 0) omp_set_num_threads(options.threads);
-  std::unique_ptr<Simulation> sim(new Simulation(model, assemble(model)));
+  Lattice lattice = assemble(model);
+  assign_bar_strengths(model, lattice);
+  std::unique_ptr<Simulation> sim(new Simulation(model, std::move(lattice)));
   sim->dt_ = model.report.dt;
   const LatticeGrid& g = sim->lattice_.grid;
   sim->state_.corners.resize(g.corner_slots());
   sim->state_.centres.resize(g.centre_slots());
+  initialise_damage(sim->lattice_, sim->state_.damage);
   set_up_coefficients(sim->lattice_.corners, sim->lattice_.dashpots, sim->dt_,
                       sim->corner_coefficients_);
   set_up_coefficients(sim->lattice_.centres, {}, sim->dt_, sim->centre_coefficients_);
@@ -85,6 +90,8 @@ void Simulation::compute_step() {
   for (std::size_t i = 0; i < lattice_.dashpots.size(); ++i) {
     dashpot_v_old_[i] = state_.corners.v[lattice_.dashpots[i].axis][lattice_.dashpots[i].slot];
   }
+  // Damage first: the force sweep of step n uses the secant stiffness at u^n.
+  ledger_.fracture += update_damage(lattice_, state_, model_.geometry);
   const StepDissipation dissipated = integrate_step(
       lattice_, corner_coefficients_, centre_coefficients_, state_, dt_, model_.geometry);
   ledger_.damping += dissipated.damping;
@@ -109,7 +116,7 @@ void Simulation::apply_forces(double t) {
     if (f.prescribed >= 0 && prescribed_active(loads_.prescribed[f.prescribed], t + dt_)) continue;
     double force = 0;
     for (const ForcedDof::Term& term : f.terms) {
-      force += term.weight * model_.excitations[term.excitation].time_function(t);
+      force += term.weight * model_.excitations[term.excitation].value(t);
     }
     NodeState& s = state_.nodes(f.dof.kind);
     const NodeCoefficients& c =
@@ -133,7 +140,7 @@ void Simulation::apply_prescribed(double t_next) {
     NodeState& s = state_.nodes(p.dof.kind);
     const NodeCoefficients& c =
         p.dof.kind == NodeKind::Corner ? corner_coefficients_ : centre_coefficients_;
-    const double target = ex.amplitude * ex.time_function(t_next);
+    const double target = ex.amplitude * ex.value(t_next);
     const double v_old = prescribed_v_old_[i];
     const double v_free = s.v[p.dof.axis][p.dof.slot];
     const double v_new = (target - s.u[p.dof.axis][p.dof.slot]) / dt_;

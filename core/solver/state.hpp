@@ -4,9 +4,10 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "lattice/aligned.hpp"
-#include "lattice/lattice_grid.hpp"
+#include "lattice/lattice.hpp"
 
 namespace ldem {
 
@@ -28,8 +29,27 @@ struct NodeState {
   }
 };
 
+/// A bar that broke: its family, the slot of its start node, and when.
+struct BarBreak {
+  std::uint8_t family = 0;
+  std::uint32_t slot = 0;
+  std::uint64_t step = 0;  // the step whose strains broke it: it broke at t_step
+};
+
+/// Per-bar damage (SPEC 2.3), indexed like Lattice::stiffness; empty arrays
+/// when no material has damage.
+struct BarDamageState {
+  /// kappa: the largest tensile strain each bar has reached (0 if none).
+  std::array<AlignedVector<float>, kBarFamilyCount> max_strain;
+  /// E_secant / E_intact in tension (1 intact, 0 broken), from max_strain.
+  std::array<AlignedVector<float>, kBarFamilyCount> tension_ratio;
+  std::vector<BarBreak> breaks;  // in order of step, then family, then slot
+  bool enabled() const { return !max_strain[0].empty(); }
+};
+
 struct State {
   NodeState corners, centres;
+  BarDamageState damage;
   std::uint64_t step = 0;  // n: u holds u^n, v holds v^{n-1/2}
   NodeState& nodes(NodeKind kind) { return kind == NodeKind::Corner ? corners : centres; }
   const NodeState& nodes(NodeKind kind) const {

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: Apache-2.0
+// Hillerborg's bilinear bar law (SPEC 2.3, Eq. 7-12) in terms of the largest
+// tensile strain kappa a bar has reached: linear to eps_p, linear softening to
+// zero force at eps_r, broken beyond. Unloading and reloading in tension follow
+// the secant to the origin; compression is linear elastic and never breaks.
+// Requires 0 < eps_p <= eps_r.
+#pragma once
+
+#include <algorithm>
+
+namespace ldem {
+
+/// E_secant / E_intact in tension after reaching kappa (the paper's damage
+/// index): 1 up to eps_p, eps_p (eps_r - kappa) / (kappa (eps_r - eps_p))
+/// while softening, 0 once broken.
+inline double secant_ratio(double kappa, double eps_p, double eps_r) {
+  if (kappa <= eps_p) return 1.0;
+  if (kappa >= eps_r) return 0.0;
+  return eps_p * (eps_r - kappa) / (kappa * (eps_r - eps_p));
+}
+
+/// Axial force per unit of k L0 (k = E A / L0, so the force is k L0 times
+/// this) at strain eps once kappa = max(kappa_before, eps) has been reached.
+inline double bar_stress_ratio(double eps, double kappa, double eps_p, double eps_r) {
+  return eps <= 0 ? eps : secant_ratio(kappa, eps_p, eps_r) * eps;
+}
+
+/// Energy dissipated per unit of k L0^2 once kappa has been reached: the work
+/// along the envelope minus the elastic energy left on the secant,
+/// eps_p eps_r (kappa - eps_p) / (2 (eps_r - eps_p)) while softening, and
+/// eps_p eps_r / 2 once broken, so a broken bar has dissipated exactly
+/// k L0^2 eps_p eps_r / 2 = G_f A* (Eq. 7 and 12).
+inline double dissipated_ratio(double kappa, double eps_p, double eps_r) {
+  if (kappa >= eps_r) return 0.5 * eps_p * eps_r;
+  if (kappa <= eps_p) return 0.0;
+  return 0.5 * eps_p * eps_r * (kappa - eps_p) / (eps_r - eps_p);
+}
+
+}  // namespace ldem

@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "solver/damage_update.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <vector>
+
+#include "solver/bar_elongation.hpp"
+#include "solver/bar_law.hpp"
+#include "solver/family_rows.hpp"
+
+namespace ldem {
+namespace {
+
+double bar_length(const Lattice& lattice, int family) {
+  const Vec3 x = lattice.bar_vector(family);
+  return std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
+}
+
+// One family: new kappa and tension ratio per bar, the dissipated energy, and
+// the bars that broke, per thread in row order.
+template <bool kNL>
+double update_family(const Lattice& lat, int family, State& state,
+                     std::vector<std::vector<BarBreak>>& breaks_by_thread) {
+  const LatticeGrid& g = lat.grid;
+  const NodeState& from = family_starts_at_corner(family) ? state.corners : state.centres;
+  const NodeState& to = family_ends_at_corner(family) ? state.corners : state.centres;
+  const Vec3 x = lat.bar_vector(family);
+  const double l0 = bar_length(lat, family);
+  // D = k L0^2 dissipated_ratio(kappa), k = reference * ratio.
+  const double energy_scale = lat.reference_stiffness[family] * l0 * l0;
+  const long rows = family_row_count(g, family);
+  std::vector<double> sums(rows, 0.0);
+#pragma omp parallel
+  {
+    std::vector<std::uint8_t> fresh(g.row_stride);
+    std::vector<BarBreak>& found = breaks_by_thread[omp_get_thread_num()];
+#pragma omp for schedule(static)
+    for (long r = 0; r < rows; ++r) {
+      const FamilyRow row = family_row(g, family, r);
+      const std::size_t s0 = row.start, e0 = row.end, n = row.count;
+      const float* k_bar = lat.stiffness[family].data() + s0;
+      const float* peak = lat.peak_strain[family].data() + s0;
+      const float* rupture = lat.rupture_strain[family].data() + s0;
+      float* kappa = state.damage.max_strain[family].data() + s0;
+      float* ratio = state.damage.tension_ratio[family].data() + s0;
+      double sum = 0.0;
+      unsigned broke = 0;
+#pragma omp simd reduction(+ : sum, broke)
+      for (std::size_t i = 0; i < n; ++i) {
+        const double e = elongation<kNL>(x.x, x.y, x.z, l0, to.u[0][e0 + i] - from.u[0][s0 + i],
+                                         to.u[1][e0 + i] - from.u[1][s0 + i],
+                                         to.u[2][e0 + i] - from.u[2][s0 + i]);
+        const double before = kappa[i];
+        const float reached = static_cast<float>(std::max(before, e / l0));
+        const double after = reached;
+        const double ep = peak[i], er = rupture[i];
+        kappa[i] = reached;
+        ratio[i] = static_cast<float>(secant_ratio(after, ep, er));
+        sum += double(k_bar[i]) *
+               (dissipated_ratio(after, ep, er) - dissipated_ratio(before, ep, er));
+        const bool now_broken = before < er && after >= er;
+        fresh[i] = now_broken;
+        broke += now_broken;
+      }
+      sums[r] = sum * energy_scale;
+      if (broke == 0) continue;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (fresh[i]) {
+          found.push_back({static_cast<std::uint8_t>(family),
+                           static_cast<std::uint32_t>(s0 + i), state.step});
+        }
+      }
+    }
+  }
+  double total = 0.0;
+  for (double s : sums) total += s;
+  return total;
+}
+
+}  // namespace
+
+void initialise_damage(const Lattice& lattice, BarDamageState& damage) {
+  damage = {};
+  if (!lattice.has_damage()) return;
+  for (int f = 0; f < kBarFamilyCount; ++f) {
+    damage.max_strain[f].assign(lattice.stiffness[f].size(), 0.0f);
+    damage.tension_ratio[f].assign(lattice.stiffness[f].size(), 1.0f);
+  }
+}
+
+double update_damage(const Lattice& lattice, State& state, Geometry geometry) {
+  if (!state.damage.enabled()) return 0.0;
+  // With a static schedule each thread takes one ascending block of rows, so
+  // appending the threads' lists in thread order keeps the row order.
+  std::vector<std::vector<BarBreak>> breaks_by_thread(omp_get_max_threads());
+  double dissipated = 0.0;
+  for (int f = 0; f < kBarFamilyCount; ++f) {
+    dissipated += geometry == Geometry::Nonlinear
+                      ? update_family<true>(lattice, f, state, breaks_by_thread)
+                      : update_family<false>(lattice, f, state, breaks_by_thread);
+    for (std::vector<BarBreak>& found : breaks_by_thread) {
+      state.damage.breaks.insert(state.damage.breaks.end(), found.begin(), found.end());
+      found.clear();
+    }
+  }
+  return dissipated;
+}
+
+double dissipated_energy(const Lattice& lattice, const BarDamageState& damage) {
+  if (!damage.enabled()) return 0.0;
+  double total = 0.0;
+  for (int f = 0; f < kBarFamilyCount; ++f) {
+    const double l0 = bar_length(lattice, f);
+    double sum = 0.0;
+    for (std::size_t s = 0; s < lattice.stiffness[f].size(); ++s) {
+      sum += double(lattice.stiffness[f][s]) *
+             dissipated_ratio(damage.max_strain[f][s], lattice.peak_strain[f][s],
+                              lattice.rupture_strain[f][s]);
+    }
+    total += sum * lattice.reference_stiffness[f] * l0 * l0;
+  }
+  return total;
+}
+
+}  // namespace ldem

@@ -8,6 +8,7 @@ packages=(
   protobuf-compiler libprotobuf-dev
   libgrpc++-dev protobuf-compiler-grpc
   libeigen3-dev
+  librandom123-dev
   libhdf5-dev hdf5-tools
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev

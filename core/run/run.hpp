@@ -68,6 +68,17 @@ struct RunOutcome {
 
 /// Runs the model to its end time. The result file appears only complete;
 /// on error or cancellation (kCancelled) nothing is left at `output`.
+///
+/// Checkpoints (docs/checkpoints.md): with `checkpoint.path` and a positive
+/// interval, one is written atomically between steps whenever the interval has
+/// passed (never after the last step), and once more when the run is
+/// cancelled, so that a stop for a shutdown loses no work; on_checkpoint
+/// follows each. A checkpoint that cannot be written fails the run
+/// (kUnavailable). With `resume_from`, the run continues from that checkpoint
+/// and writes a result file whose datasets are bitwise identical to an
+/// uninterrupted run's; a missing checkpoint is kNotFound, a damaged one
+/// kDataLoss (reason CHECKPOINT_CORRUPT), one of another scenario or format
+/// kFailedPrecondition (CHECKPOINT_MISMATCH, CHECKPOINT_VERSION).
 Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::stop_token stop = {});
 
 }  // namespace ldem

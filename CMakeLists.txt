@@ -49,6 +49,7 @@ endif()
 add_subdirectory(proto)
 add_subdirectory(core)
 add_subdirectory(client)
+add_subdirectory(server)
 add_subdirectory(bench)
 
 if(LDEM_BUILD_TESTS)

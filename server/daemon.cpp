@@ -1,0 +1,178 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "daemon.hpp"
+
+#include <fcntl.h>
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "auth.hpp"
+#include "config.hpp"
+#include "event_log.hpp"
+#include "job_service.hpp"
+#include "job_store.hpp"
+#include "metrics.hpp"
+#include "scheduler.hpp"
+
+namespace ldem::server {
+namespace {
+
+namespace fs = std::filesystem;
+
+sigset_t stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  return set;
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Writes `text` to `path` through a temporary file and a rename, so that a
+// reader sees the old content or the new, never a part.
+bool write_atomically(const fs::path& path, const std::string& text) {
+  fs::path temp = path;
+  temp += ".tmp";
+  {
+    std::ofstream out(temp, std::ios::trunc);
+    out << text;
+    if (!out) return false;
+  }
+  std::error_code ec;
+  fs::rename(temp, path, ec);
+  return !ec;
+}
+
+std::string host_of(const std::string& address) { return address.substr(0, address.rfind(':')); }
+
+}  // namespace
+
+void block_stop_signals() {
+  const sigset_t set = stop_signals();
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // A watcher or worker socket that closes is an error to handle, not a reason to die.
+  ::signal(SIGPIPE, SIG_IGN);
+}
+
+int run_daemon(const v1::DaemonConfig& config) {
+  const fs::path data_dir = config.data_dir();
+  const JobPaths paths{data_dir / "results", data_dir / "checkpoints"};
+  std::error_code ec;
+  for (const fs::path& dir : {data_dir, paths.results, paths.checkpoints}) {
+    fs::create_directories(dir, ec);
+    if (ec) {
+      spdlog::critical("cannot create {}: {}", dir.string(), ec.message());
+      return 1;
+    }
+  }
+  // One daemon per data directory: a second would run every job twice.
+  const int lock_fd = ::open((data_dir / "ldemd.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+  if (lock_fd < 0 || ::flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
+    spdlog::critical("another ldemd is using the data directory {}", data_dir.string());
+    return 1;
+  }
+
+  auto store = JobStore::open(data_dir / "jobs.sqlite3");
+  if (!store.ok()) {
+    spdlog::critical("{}", store.status().to_string());
+    return 1;
+  }
+  Authenticator auth;
+  if (!config.tokens_file().empty()) {
+    auto loaded = Authenticator::from_file(config.tokens_file());
+    if (!loaded.ok()) {
+      spdlog::critical("{}", loaded.status().to_string());
+      return 1;
+    }
+    auth = std::move(loaded).value();
+  }
+  EventLog log(*store.value());
+  Metrics metrics;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  Scheduler scheduler(config, self, paths, *store.value(), log, metrics);
+  if (Status recovered = scheduler.recover(); !recovered.ok()) {
+    spdlog::critical("recovery failed: {}", recovered.to_string());
+    return 1;
+  }
+
+  std::string address = config.listen_address();
+  if (is_open_access(config)) {
+    address = loopback_address(address);
+    spdlog::warn(
+        "no TLS and no tokens file configured: listening on loopback only ({}), every caller "
+        "is the same anonymous owner",
+        address);
+  }
+  std::shared_ptr<grpc::ServerCredentials> credentials;
+  if (!config.tls().cert_file().empty()) {
+    grpc::SslServerCredentialsOptions tls;
+    tls.pem_key_cert_pairs.push_back(
+        {read_file(config.tls().key_file()), read_file(config.tls().cert_file())});
+    credentials = grpc::SslServerCredentials(tls);
+  } else {
+    credentials = grpc::InsecureServerCredentials();
+  }
+
+  JobServiceImpl service(config, auth, *store.value(), log, scheduler, paths);
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  int port = 0;
+  builder.AddListeningPort(address, credentials, &port);
+  builder.SetMaxReceiveMessageSize(int(config.limits().max_request_bytes()));
+  builder.RegisterService(&service);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (!server || port == 0) {
+    spdlog::critical("cannot listen on {}", address);
+    return 1;
+  }
+  const std::string bound = host_of(address) + ":" + std::to_string(port);
+  write_atomically(data_dir / "ldemd.port", std::to_string(port) + "\n");
+  if (config.metrics_port() != 0) {
+    const std::string metrics_address =
+        host_of(address) + ":" + std::to_string(config.metrics_port());
+    try {
+      metrics.expose(metrics_address);
+      spdlog::info("metrics on http://{}/metrics", metrics_address);
+    } catch (const std::exception& e) {
+      spdlog::critical("cannot serve metrics on {}: {}", metrics_address, e.what());
+      return 1;
+    }
+  }
+  scheduler.start();
+  spdlog::info("ldemd {} listening on {} ({}), data in {}, {} job(s) at once", LDEM_VERSION, bound,
+               config.tls().cert_file().empty() ? "plaintext" : "TLS", data_dir.string(),
+               config.concurrency());
+
+  const sigset_t signals = stop_signals();
+  int signal = 0;
+  while (sigwait(&signals, &signal) != 0) {
+  }
+  spdlog::info("{} received: stopping (running jobs go back to the queue)", ::strsignal(signal));
+  service.stop_accepting();
+  server->GetHealthCheckService()->SetServingStatus(false);
+  // Open streams (watchers, fetches) are cancelled after a short grace.
+  server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  scheduler.shutdown();
+  server->Wait();
+  spdlog::info("stopped cleanly");
+  ::close(lock_fd);
+  return 0;
+}
+
+}  // namespace ldem::server

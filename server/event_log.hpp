@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: Apache-2.0
+// Each job's event log: every event is stored in the job database before any
+// watcher can see it, and the latest ones are also kept in memory. Watchers
+// do not get pushed copies: each reads the log at its own pace from its own
+// cursor and asks to be woken when it has caught up, so a slow watcher costs
+// the solver and the other watchers nothing, and one that fell behind reads
+// the older events back from the database.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "job_store.hpp"
+
+namespace ldem::server {
+
+/// Something to wake when a job's log grows or is closed. wake() runs on the
+/// publishing thread with no lock of the log held; it must not block.
+class LogWaiter {
+ public:
+  virtual ~LogWaiter() = default;
+  virtual void wake() = 0;
+};
+
+class EventLog {
+ public:
+  explicit EventLog(JobStore& store, std::size_t memory_events_per_job = 1024)
+      : store_(store), memory_events_per_job_(memory_events_per_job) {}
+
+  /// Appends `events` to the job's log (their sequence numbers are assigned
+  /// here) and, when `job` is given, replaces the job's record, in one
+  /// database transaction; then wakes the job's waiters. An event with an
+  /// Outcome closes the log (its memory is released). Returns the events as
+  /// stored.
+  Result<std::vector<v1::JobEvent>> publish(const std::string& job_id,
+                                            std::vector<v1::JobEvent> events,
+                                            const v1::Job* job = nullptr);
+
+  /// Up to `limit` events of the job with sequence >= `from`, in order.
+  std::vector<v1::JobEvent> read(const std::string& job_id, std::uint64_t from, std::size_t limit);
+
+  /// Registers `waiter` to be woken once when the job has an event with
+  /// sequence >= `from`, or when the log is closed or deleted. Returns false
+  /// (and registers nothing) when such an event already exists: read again.
+  bool wait(const std::string& job_id, std::uint64_t from, std::weak_ptr<LogWaiter> waiter);
+
+  /// Wakes the job's waiters and forgets the job (it was deleted).
+  void forget(const std::string& job_id);
+
+ private:
+  struct Tail {
+    std::uint64_t next_sequence = 1;
+    std::deque<v1::JobEvent> recent;  // the latest events, contiguous, ending at next_sequence - 1
+    std::vector<std::weak_ptr<LogWaiter>> waiters;
+  };
+  Tail& tail_locked(const std::string& job_id);  // mutex_ held
+  static void wake_all(std::vector<std::weak_ptr<LogWaiter>>& waiters);
+
+  JobStore& store_;
+  const std::size_t memory_events_per_job_;
+  std::mutex publish_mutex_;  // one publisher at a time: sequences, then the database
+  std::mutex mutex_;          // tails_
+  std::map<std::string, Tail> tails_;
+};
+
+}  // namespace ldem::server

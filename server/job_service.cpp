@@ -1,0 +1,378 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "job_service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <functional>
+#include <new>
+#include <random>
+
+#include "lattice/lattice_grid.hpp"
+#include "model/validate.hpp"
+#include "proto_convert.hpp"
+#include "solver/memory_estimate.hpp"
+#include "status_mapping.hpp"
+#include "stream_reactors.hpp"
+
+namespace ldem::server {
+namespace {
+
+constexpr int kDefaultPageSize = 50;
+constexpr int kMaxPageSize = 1000;
+constexpr std::size_t kMaxRequestIdBytes = 128;
+
+// Job ids: 16 random bytes as hex (URL-safe, unguessable, so that ids do not
+// reveal other owners' jobs).
+std::string new_job_id() {
+  static thread_local std::random_device device;
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string id;
+  for (int i = 0; i < 4; ++i) {
+    std::uint32_t word = device();
+    for (int j = 0; j < 8; ++j, word >>= 4) id += kHex[word & 15];
+  }
+  return id;
+}
+
+grpc::ServerUnaryReactor* reply(grpc::CallbackServerContext* context, const grpc::Status& status) {
+  auto* reactor = context->DefaultReactor();
+  reactor->Finish(status);
+  return reactor;
+}
+
+// Runs `body`, so that nothing throws out of a gRPC callback.
+grpc::Status guarded(grpc::CallbackServerContext& context,
+                     const std::function<grpc::Status()>& body) {
+  try {
+    return body();
+  } catch (const std::bad_alloc&) {
+    return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        "the daemon ran out of memory handling this request", "OUT_OF_MEMORY");
+  } catch (const std::exception& e) {
+    spdlog::error("internal error in a request: {}", e.what());
+    return error_status(context, grpc::StatusCode::INTERNAL, e.what(), "INTERNAL");
+  }
+}
+
+grpc::Status invalid(grpc::CallbackServerContext& context, const std::string& field,
+                     const std::string& reason) {
+  v1::ValidationReport report;
+  auto* problem = report.add_problems();
+  problem->set_field(field);
+  problem->set_reason(reason);
+  context.AddTrailingMetadata(kValidationReportTrailer, report.SerializeAsString());
+  return error_status(context, grpc::StatusCode::INVALID_ARGUMENT, field + ": " + reason,
+                      "INVALID_ARGUMENT", {{"field", field}});
+}
+
+// The page token: the row of the last job of the page and a hash of the
+// filters it was made for, so that a token is refused with other filters.
+std::string filter_hash(const std::string& owner, const v1::ListJobsRequest& request) {
+  std::string key = owner + '\x1f' + std::to_string(request.state());
+  std::map<std::string, std::string> labels(request.labels().begin(), request.labels().end());
+  for (const auto& [k, v] : labels) key += '\x1f' + k + '=' + v;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016zx", std::hash<std::string>{}(key));
+  return hex;
+}
+
+}  // namespace
+
+JobServiceImpl::JobServiceImpl(const v1::DaemonConfig& config, const Authenticator& auth,
+                               JobStore& store, EventLog& log, Scheduler& scheduler, JobPaths paths)
+    : config_(config),
+      auth_(auth),
+      store_(store),
+      log_(log),
+      scheduler_(scheduler),
+      paths_(std::move(paths)) {}
+
+std::optional<v1::Job> JobServiceImpl::owned_job(grpc::CallbackServerContext& context,
+                                                 const std::string& job_id, grpc::Status& error) {
+  const auto owner = auth_.owner(context, &error);
+  if (!owner) return std::nullopt;
+  if (job_id.empty()) {
+    error = invalid(context, "job_id", "must not be empty");
+    return std::nullopt;
+  }
+  std::optional<v1::Job> job = store_.get(job_id);
+  // Another owner's job looks exactly like one that does not exist.
+  if (!job || job->owner() != *owner) {
+    error = error_status(context, grpc::StatusCode::NOT_FOUND, "no job " + job_id, "JOB_NOT_FOUND",
+                         {{"job_id", job_id}});
+    return std::nullopt;
+  }
+  return job;
+}
+
+grpc::Status JobServiceImpl::check_limits(grpc::CallbackServerContext& context,
+                                          const v1::Scenario& scenario) {
+  const auto& d = scenario.domain();
+  if (d.cells_x() == 0 || d.cells_y() == 0 || d.cells_z() == 0) return grpc::Status::OK;
+  // From the grid alone, before the validator assembles anything.
+  const LatticeGrid grid(d.cells_x(), d.cells_y(), d.cells_z());
+  const std::uint64_t nodes = grid.node_count();
+  const std::uint64_t bytes = estimate_state_bytes(grid);
+  const auto& limits = config_.limits();
+  if (limits.max_nodes() > 0 && nodes > limits.max_nodes()) {
+    return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        "the scenario has " + std::to_string(nodes) +
+                            " lattice nodes; this server's limit is " +
+                            std::to_string(limits.max_nodes()) + " (limits.max_nodes)",
+                        "OVER_LIMIT",
+                        {{"quantity", "nodes"},
+                         {"estimate", std::to_string(nodes)},
+                         {"limit", std::to_string(limits.max_nodes())}});
+  }
+  if (limits.max_memory_bytes() > 0 && bytes > limits.max_memory_bytes()) {
+    return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        "the scenario needs about " + std::to_string(bytes) +
+                            " bytes of memory; this server's limit is " +
+                            std::to_string(limits.max_memory_bytes()) +
+                            " bytes (limits.max_memory_bytes)",
+                        "OVER_LIMIT",
+                        {{"quantity", "memory_bytes"},
+                         {"estimate", std::to_string(bytes)},
+                         {"limit", std::to_string(limits.max_memory_bytes())}});
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status JobServiceImpl::submit(grpc::CallbackServerContext& context,
+                                    const v1::SubmitJobRequest& request, v1::Job& response) {
+  grpc::Status error;
+  const auto owner = auth_.owner(context, &error);
+  if (!owner) return error;
+  if (!accepting_) {
+    return error_status(context, grpc::StatusCode::UNAVAILABLE,
+                        "the daemon is shutting down; submit again after it restarts",
+                        "SHUTTING_DOWN");
+  }
+  if (!request.has_scenario()) return invalid(context, "scenario", "is required");
+  if (request.request_id().size() > kMaxRequestIdBytes) {
+    return invalid(context, "request_id",
+                   "must be at most 128 bytes, got " + std::to_string(request.request_id().size()));
+  }
+  for (const auto& [key, value] : request.labels()) {
+    const bool key_ok =
+        !key.empty() && key.size() <= 63 &&
+        key.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_.-") == std::string::npos;
+    if (!key_ok) {
+      return invalid(context, "labels[" + key + "]", "keys must be 1-63 characters of [a-z0-9_.-]");
+    }
+    if (value.size() > 255) {
+      return invalid(context, "labels[" + key + "]", "values must be at most 255 bytes");
+    }
+  }
+  // AIP-155: a request id seen before gives back its job, whatever else the
+  // request says.
+  if (!request.request_id().empty()) {
+    if (auto existing = store_.find_by_request(*owner, request.request_id())) {
+      response = *std::move(existing);
+      return grpc::Status::OK;
+    }
+  }
+  grpc::Status limits = check_limits(context, request.scenario());
+  if (!limits.ok()) return limits;
+  const Result<Model> model = validate(request.scenario());
+  if (!model.ok()) {
+    const v1::ValidationReport report = validation_report(model);
+    context.AddTrailingMetadata(kValidationReportTrailer, report.SerializeAsString());
+    return to_grpc(context, model.status());
+  }
+  const auto& report = model->report;
+  const auto& config_limits = config_.limits();
+  if (config_limits.max_memory_bytes() > 0 &&
+      report.memory_estimate_bytes > config_limits.max_memory_bytes()) {
+    return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        "the scenario needs about " + std::to_string(report.memory_estimate_bytes) +
+                            " bytes of memory; this server's limit is " +
+                            std::to_string(config_limits.max_memory_bytes()) +
+                            " bytes (limits.max_memory_bytes)",
+                        "OVER_LIMIT",
+                        {{"quantity", "memory_bytes"},
+                         {"estimate", std::to_string(report.memory_estimate_bytes)},
+                         {"limit", std::to_string(config_limits.max_memory_bytes())}});
+  }
+  if (store_.count_queued(*owner) >= config_limits.max_queued_per_owner()) {
+    return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        "you have " + std::to_string(config_limits.max_queued_per_owner()) +
+                            " jobs queued, this server's limit (limits.max_queued_per_owner)",
+                        "QUEUE_LIMIT",
+                        {{"limit", std::to_string(config_limits.max_queued_per_owner())}});
+  }
+
+  v1::Job job;
+  job.set_job_id(new_job_id());
+  job.set_owner(*owner);
+  job.set_state(v1::Job::QUEUED);
+  job.set_priority(request.priority());
+  *job.mutable_labels() = request.labels();
+  job.set_request_id(request.request_id());
+  job.set_scenario_name(request.scenario().name());
+  *job.mutable_create_time() = now_timestamp();
+  *job.mutable_update_time() = job.create_time();
+  job.set_nodes(report.nodes);
+  job.set_bars(report.bars);
+  job.set_memory_estimate_bytes(report.memory_estimate_bytes);
+  v1::JobEvent queued;
+  queued.set_sequence(1);  // a new job's log starts here
+  *queued.mutable_time() = job.create_time();
+  queued.mutable_state_change()->set_state(v1::Job::QUEUED);
+  queued.mutable_state_change()->set_message("submitted");
+  auto inserted = store_.insert(job, request.scenario(), {queued});
+  if (!inserted.ok()) return to_grpc(context, inserted.status());
+  response = inserted->job;
+  if (inserted->created) {
+    spdlog::info("job {}: submitted by \"{}\" as QUEUED ({} nodes, {} steps, priority {})",
+                 job.job_id(), *owner, report.nodes, report.steps, job.priority());
+    scheduler_.wake();
+  }
+  return grpc::Status::OK;
+}
+
+grpc::ServerUnaryReactor* JobServiceImpl::SubmitJob(grpc::CallbackServerContext* context,
+                                                    const v1::SubmitJobRequest* request,
+                                                    v1::Job* response) {
+  return reply(context, guarded(*context, [&] { return submit(*context, *request, *response); }));
+}
+
+grpc::ServerUnaryReactor* JobServiceImpl::GetJob(grpc::CallbackServerContext* context,
+                                                 const v1::GetJobRequest* request,
+                                                 v1::Job* response) {
+  return reply(context, guarded(*context, [&] {
+                 grpc::Status error;
+                 auto job = owned_job(*context, request->job_id(), error);
+                 if (!job) return error;
+                 *response = *std::move(job);
+                 return grpc::Status::OK;
+               }));
+}
+
+grpc::Status JobServiceImpl::list(grpc::CallbackServerContext& context,
+                                  const v1::ListJobsRequest& request,
+                                  v1::ListJobsResponse& response) {
+  grpc::Status error;
+  const auto owner = auth_.owner(context, &error);
+  if (!owner) return error;
+  if (request.page_size() < 0) {
+    return invalid(context, "page_size",
+                   "must be >= 0, got " + std::to_string(request.page_size()));
+  }
+  ListQuery query;
+  query.owner = *owner;
+  query.state = request.state();
+  query.labels = {request.labels().begin(), request.labels().end()};
+  query.limit =
+      request.page_size() == 0 ? kDefaultPageSize : std::min(request.page_size(), kMaxPageSize);
+  const std::string hash = filter_hash(*owner, request);
+  if (!request.page_token().empty()) {
+    const std::string& token = request.page_token();
+    const auto dot = token.find('.');
+    std::int64_t row = 0;
+    try {
+      row = dot == std::string::npos ? 0 : std::stoll(token.substr(0, dot));
+    } catch (const std::exception&) {
+      row = 0;
+    }
+    if (row <= 0) return invalid(context, "page_token", "is not a token this server made");
+    if (token.substr(dot + 1) != hash) {
+      return invalid(context, "page_token",
+                     "was made for other filters (state, labels); start again without a token");
+    }
+    query.before_row = row;
+  }
+  JobPage page = store_.list(query);
+  for (v1::Job& job : page.jobs) *response.add_jobs() = std::move(job);
+  if (page.more) response.set_next_page_token(std::to_string(page.last_row) + "." + hash);
+  return grpc::Status::OK;
+}
+
+grpc::ServerUnaryReactor* JobServiceImpl::ListJobs(grpc::CallbackServerContext* context,
+                                                   const v1::ListJobsRequest* request,
+                                                   v1::ListJobsResponse* response) {
+  return reply(context, guarded(*context, [&] { return list(*context, *request, *response); }));
+}
+
+grpc::ServerUnaryReactor* JobServiceImpl::CancelJob(grpc::CallbackServerContext* context,
+                                                    const v1::CancelJobRequest* request,
+                                                    v1::Job* response) {
+  return reply(context, guarded(*context, [&] {
+                 grpc::Status error;
+                 if (!owned_job(*context, request->job_id(), error)) return error;
+                 auto cancelled = scheduler_.cancel(request->job_id());
+                 if (!cancelled.ok()) return to_grpc(*context, cancelled.status());
+                 *response = std::move(cancelled).value();
+                 return grpc::Status::OK;
+               }));
+}
+
+grpc::ServerUnaryReactor* JobServiceImpl::DeleteJob(grpc::CallbackServerContext* context,
+                                                    const v1::DeleteJobRequest* request,
+                                                    v1::DeleteJobResponse* response) {
+  (void)response;
+  return reply(context, guarded(*context, [&] {
+                 grpc::Status error;
+                 if (!owned_job(*context, request->job_id(), error)) return error;
+                 return to_grpc(*context, scheduler_.remove(request->job_id()));
+               }));
+}
+
+grpc::ServerWriteReactor<v1::JobEvent>* JobServiceImpl::WatchJob(
+    grpc::CallbackServerContext* context, const v1::WatchJobRequest* request) {
+  grpc::Status error;
+  const grpc::Status checked = guarded(*context, [&] {
+    return owned_job(*context, request->job_id(), error) ? grpc::Status::OK : error;
+  });
+  if (!checked.ok()) return refuse<v1::JobEvent>(checked);
+  return watch_job(log_, store_, request->job_id(), request->from_sequence());
+}
+
+grpc::ServerWriteReactor<v1::ResultChunk>* JobServiceImpl::FetchResult(
+    grpc::CallbackServerContext* context, const v1::FetchResultRequest* request) {
+  grpc::Status error;
+  std::optional<v1::Job> job;
+  const grpc::Status checked = guarded(*context, [&] {
+    job = owned_job(*context, request->job_id(), error);
+    if (!job) return error;
+    if (job->state() != v1::Job::SUCCEEDED) {
+      return error_status(*context, grpc::StatusCode::FAILED_PRECONDITION,
+                          "job " + job->job_id() + " is " + v1::Job::State_Name(job->state()) +
+                              "; only a SUCCEEDED job has a result",
+                          "NO_RESULT", {{"state", v1::Job::State_Name(job->state())}});
+    }
+    if (job->result().expired()) {
+      return error_status(
+          *context, grpc::StatusCode::FAILED_PRECONDITION,
+          "the result of job " + job->job_id() + " was removed by the retention policy",
+          "RESULT_EXPIRED");
+    }
+    if (request->offset() > job->result().size_bytes()) {
+      return error_status(*context, grpc::StatusCode::OUT_OF_RANGE,
+                          "offset " + std::to_string(request->offset()) +
+                              " is past the end of the result (" +
+                              std::to_string(job->result().size_bytes()) + " bytes)",
+                          "OFFSET_OUT_OF_RANGE");
+    }
+    return grpc::Status::OK;
+  });
+  if (!checked.ok()) return refuse<v1::ResultChunk>(checked);
+  return fetch_result(paths_.result(job->job_id()), request->offset(), job->result().size_bytes(),
+                      job->result().sha256(), config_.fetch_chunk_bytes());
+}
+
+grpc::ServerUnaryReactor* JobServiceImpl::ValidateScenario(
+    grpc::CallbackServerContext* context, const v1::ValidateScenarioRequest* request,
+    v1::ValidationReport* response) {
+  return reply(context, guarded(*context, [&] {
+                 grpc::Status error;
+                 if (!auth_.owner(*context, &error)) return error;
+                 if (!request->has_scenario()) return invalid(*context, "scenario", "is required");
+                 grpc::Status limits = check_limits(*context, request->scenario());
+                 if (!limits.ok()) return limits;
+                 *response = validation_report(validate(request->scenario()));
+                 return grpc::Status::OK;
+               }));
+}
+
+}  // namespace ldem::server

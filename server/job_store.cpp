@@ -1,0 +1,345 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "job_store.hpp"
+
+#include <utility>
+
+namespace ldem::server {
+namespace {
+
+// Version 1 of the schema (PRAGMA user_version). `row` orders jobs by
+// creation and is the page cursor; the Job message is the record, the other
+// columns index it.
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS jobs (
+  row INTEGER PRIMARY KEY AUTOINCREMENT,
+  job_id TEXT NOT NULL UNIQUE,
+  owner TEXT NOT NULL,
+  request_id TEXT,
+  state INTEGER NOT NULL,
+  priority INTEGER NOT NULL,
+  job BLOB NOT NULL,
+  scenario BLOB NOT NULL
+);
+CREATE UNIQUE INDEX IF NOT EXISTS jobs_by_request ON jobs(owner, request_id)
+  WHERE request_id IS NOT NULL;
+CREATE INDEX IF NOT EXISTS jobs_by_state ON jobs(state, priority DESC, row);
+CREATE TABLE IF NOT EXISTS labels (
+  job_row INTEGER NOT NULL REFERENCES jobs(row) ON DELETE CASCADE,
+  key TEXT NOT NULL,
+  value TEXT NOT NULL,
+  PRIMARY KEY (job_row, key)
+);
+CREATE TABLE IF NOT EXISTS events (
+  job_id TEXT NOT NULL,
+  sequence INTEGER NOT NULL,
+  event BLOB NOT NULL,
+  PRIMARY KEY (job_id, sequence)
+) WITHOUT ROWID;
+PRAGMA user_version = 1;
+)sql";
+
+Status db_error(sqlite3* db, const std::string& what) {
+  return {StatusCode::kUnavailable, "job database: " + what + ": " + sqlite3_errmsg(db),
+          "DATABASE_ERROR"};
+}
+
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) stmt_ = nullptr;
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  bool ok() const { return stmt_ != nullptr; }
+  Statement& bind(int i, std::int64_t v) {
+    sqlite3_bind_int64(stmt_, i, v);
+    return *this;
+  }
+  Statement& bind(int i, const std::string& v) {
+    sqlite3_bind_text(stmt_, i, v.data(), int(v.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
+  Statement& bind_blob(int i, const std::string& v) {
+    sqlite3_bind_blob(stmt_, i, v.data(), int(v.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
+  Statement& bind_null(int i) {
+    sqlite3_bind_null(stmt_, i);
+    return *this;
+  }
+  /// SQLITE_ROW, SQLITE_DONE or an error code.
+  int step() { return stmt_ ? sqlite3_step(stmt_) : SQLITE_ERROR; }
+  std::int64_t int_at(int i) { return sqlite3_column_int64(stmt_, i); }
+  std::string blob_at(int i) {
+    const void* data = sqlite3_column_blob(stmt_, i);
+    return {static_cast<const char*>(data), std::size_t(sqlite3_column_bytes(stmt_, i))};
+  }
+
+ private:
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+bool exec(sqlite3* db, const char* sql) {
+  return sqlite3_exec(db, sql, nullptr, nullptr, nullptr) == SQLITE_OK;
+}
+
+// Rolls back unless committed.
+class Transaction {
+ public:
+  explicit Transaction(sqlite3* db) : db_(db), open_(exec(db, "BEGIN IMMEDIATE")) {}
+  ~Transaction() {
+    if (open_) exec(db_, "ROLLBACK");
+  }
+  bool open() const { return open_; }
+  bool commit() {
+    open_ = !exec(db_, "COMMIT");
+    return !open_;
+  }
+
+ private:
+  sqlite3* db_;
+  bool open_;
+};
+
+v1::Job parse_job(const std::string& bytes) {
+  v1::Job job;
+  job.ParseFromString(bytes);
+  return job;
+}
+
+bool append_events(sqlite3* db, const std::string& job_id,
+                   const std::vector<v1::JobEvent>& events) {
+  for (const v1::JobEvent& e : events) {
+    Statement one(db, "INSERT INTO events(job_id, sequence, event) VALUES (?, ?, ?)");
+    one.bind(1, job_id).bind(2, std::int64_t(e.sequence())).bind_blob(3, e.SerializeAsString());
+    if (one.step() != SQLITE_DONE) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+struct JobStore::Connection {
+  sqlite3* db = nullptr;
+  std::mutex mutex;
+  ~Connection() { sqlite3_close_v2(db); }
+};
+
+Result<std::unique_ptr<JobStore>> JobStore::open(const std::filesystem::path& file) {
+  auto connect = [&file](bool create) -> Result<std::unique_ptr<Connection>> {
+    auto c = std::make_unique<Connection>();
+    const int flags =
+        SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX | (create ? SQLITE_OPEN_CREATE : 0);
+    if (sqlite3_open_v2(file.c_str(), &c->db, flags, nullptr) != SQLITE_OK) {
+      return db_error(c->db, "cannot open " + file.string());
+    }
+    sqlite3_busy_timeout(c->db, 10000);
+    if (!exec(c->db,
+              "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; "
+              "PRAGMA foreign_keys = ON;")) {
+      return db_error(c->db, "cannot configure " + file.string());
+    }
+    return c;
+  };
+  auto writer = connect(true);
+  if (!writer.ok()) return writer.status();
+  if (!exec(writer.value()->db, kSchema)) {
+    return db_error(writer.value()->db, "cannot create the schema in " + file.string());
+  }
+  auto reader = connect(false);
+  if (!reader.ok()) return reader.status();
+  return std::unique_ptr<JobStore>(
+      new JobStore(std::move(writer).value(), std::move(reader).value()));
+}
+
+JobStore::JobStore(std::unique_ptr<Connection> writer, std::unique_ptr<Connection> reader)
+    : writer_(std::move(writer)), reader_(std::move(reader)) {}
+JobStore::~JobStore() = default;
+
+Result<InsertOutcome> JobStore::insert(const v1::Job& job, const v1::Scenario& scenario,
+                                       const std::vector<v1::JobEvent>& events) {
+  std::lock_guard lock(writer_->mutex);
+  sqlite3* db = writer_->db;
+  if (!job.request_id().empty()) {
+    Statement existing(db, "SELECT job FROM jobs WHERE owner = ? AND request_id = ?");
+    existing.bind(1, job.owner()).bind(2, job.request_id());
+    if (existing.step() == SQLITE_ROW) return InsertOutcome{parse_job(existing.blob_at(0)), false};
+  }
+  Transaction tx(db);
+  if (!tx.open()) return db_error(db, "cannot begin a transaction");
+  Statement insert(db,
+                   "INSERT INTO jobs(job_id, owner, request_id, state, priority, job, scenario) "
+                   "VALUES (?, ?, ?, ?, ?, ?, ?)");
+  insert.bind(1, job.job_id()).bind(2, job.owner());
+  if (job.request_id().empty()) {
+    insert.bind_null(3);
+  } else {
+    insert.bind(3, job.request_id());
+  }
+  insert.bind(4, std::int64_t(job.state()))
+      .bind(5, std::int64_t(job.priority()))
+      .bind_blob(6, job.SerializeAsString())
+      .bind_blob(7, scenario.SerializeAsString());
+  if (insert.step() != SQLITE_DONE) return db_error(db, "cannot insert job " + job.job_id());
+  const std::int64_t row = sqlite3_last_insert_rowid(db);
+  for (const auto& [key, value] : job.labels()) {
+    Statement label(db, "INSERT INTO labels(job_row, key, value) VALUES (?, ?, ?)");
+    label.bind(1, row).bind(2, key).bind(3, value);
+    if (label.step() != SQLITE_DONE) return db_error(db, "cannot insert labels");
+  }
+  if (!append_events(db, job.job_id(), events)) return db_error(db, "cannot insert events");
+  if (!tx.commit()) return db_error(db, "cannot commit job " + job.job_id());
+  return InsertOutcome{job, true};
+}
+
+Status JobStore::commit(const std::string& job_id, const v1::Job* job,
+                        const std::vector<v1::JobEvent>& events) {
+  std::lock_guard lock(writer_->mutex);
+  sqlite3* db = writer_->db;
+  Transaction tx(db);
+  if (!tx.open()) return db_error(db, "cannot begin a transaction");
+  if (job) {
+    Statement update(db, "UPDATE jobs SET state = ?, job = ? WHERE job_id = ?");
+    update.bind(1, std::int64_t(job->state()))
+        .bind_blob(2, job->SerializeAsString())
+        .bind(3, job_id);
+    if (update.step() != SQLITE_DONE) return db_error(db, "cannot update job " + job_id);
+  }
+  if (!append_events(db, job_id, events)) return db_error(db, "cannot store events of " + job_id);
+  if (!tx.commit()) return db_error(db, "cannot commit job " + job_id);
+  return {};
+}
+
+Status JobStore::remove(const std::string& job_id) {
+  std::lock_guard lock(writer_->mutex);
+  sqlite3* db = writer_->db;
+  Transaction tx(db);
+  if (!tx.open()) return db_error(db, "cannot begin a transaction");
+  Statement events(db, "DELETE FROM events WHERE job_id = ?");
+  events.bind(1, job_id);
+  Statement job(db, "DELETE FROM jobs WHERE job_id = ?");
+  job.bind(1, job_id);
+  if (events.step() != SQLITE_DONE || job.step() != SQLITE_DONE || !tx.commit()) {
+    return db_error(db, "cannot delete job " + job_id);
+  }
+  return {};
+}
+
+std::optional<v1::Job> JobStore::get(const std::string& job_id) {
+  std::lock_guard lock(reader_->mutex);
+  Statement q(reader_->db, "SELECT job FROM jobs WHERE job_id = ?");
+  q.bind(1, job_id);
+  if (q.step() != SQLITE_ROW) return std::nullopt;
+  return parse_job(q.blob_at(0));
+}
+
+std::optional<v1::Job> JobStore::find_by_request(const std::string& owner,
+                                                 const std::string& request_id) {
+  std::lock_guard lock(reader_->mutex);
+  Statement q(reader_->db, "SELECT job FROM jobs WHERE owner = ? AND request_id = ?");
+  q.bind(1, owner).bind(2, request_id);
+  if (q.step() != SQLITE_ROW) return std::nullopt;
+  return parse_job(q.blob_at(0));
+}
+
+std::optional<v1::Scenario> JobStore::scenario(const std::string& job_id) {
+  std::lock_guard lock(reader_->mutex);
+  Statement q(reader_->db, "SELECT scenario FROM jobs WHERE job_id = ?");
+  q.bind(1, job_id);
+  if (q.step() != SQLITE_ROW) return std::nullopt;
+  v1::Scenario scenario;
+  if (!scenario.ParseFromString(q.blob_at(0))) return std::nullopt;
+  return scenario;
+}
+
+std::vector<v1::JobEvent> JobStore::events(const std::string& job_id, std::uint64_t from,
+                                           std::size_t limit) {
+  std::lock_guard lock(reader_->mutex);
+  Statement q(reader_->db,
+              "SELECT event FROM events WHERE job_id = ? AND sequence >= ? "
+              "ORDER BY sequence LIMIT ?");
+  q.bind(1, job_id).bind(2, std::int64_t(from)).bind(3, std::int64_t(limit));
+  std::vector<v1::JobEvent> out;
+  while (q.step() == SQLITE_ROW) {
+    out.emplace_back().ParseFromString(q.blob_at(0));
+  }
+  return out;
+}
+
+std::uint64_t JobStore::last_sequence(const std::string& job_id) {
+  std::lock_guard lock(reader_->mutex);
+  Statement q(reader_->db, "SELECT COALESCE(MAX(sequence), 0) FROM events WHERE job_id = ?");
+  q.bind(1, job_id);
+  return q.step() == SQLITE_ROW ? std::uint64_t(q.int_at(0)) : 0;
+}
+
+JobPage JobStore::list(const ListQuery& query) {
+  std::string sql = "SELECT row, job FROM jobs WHERE 1";
+  if (query.owner) sql += " AND owner = ?";
+  if (query.state != v1::Job::STATE_UNSPECIFIED) sql += " AND state = ?";
+  if (query.before_row > 0) sql += " AND row < ?";
+  for (std::size_t i = 0; i < query.labels.size(); ++i) {
+    sql +=
+        " AND EXISTS (SELECT 1 FROM labels l WHERE l.job_row = jobs.row AND l.key = ? AND "
+        "l.value = ?)";
+  }
+  sql += " ORDER BY row DESC LIMIT ?";
+  std::lock_guard lock(reader_->mutex);
+  Statement q(reader_->db, sql.c_str());
+  int i = 1;
+  if (query.owner) q.bind(i++, *query.owner);
+  if (query.state != v1::Job::STATE_UNSPECIFIED) q.bind(i++, std::int64_t(query.state));
+  if (query.before_row > 0) q.bind(i++, query.before_row);
+  for (const auto& [key, value] : query.labels) {
+    q.bind(i++, key);
+    q.bind(i++, value);
+  }
+  q.bind(i, std::int64_t(query.limit) + 1);  // one more tells whether a page follows
+  JobPage page;
+  while (q.step() == SQLITE_ROW) {
+    if (int(page.jobs.size()) == query.limit) {
+      page.more = true;
+      break;
+    }
+    page.last_row = q.int_at(0);
+    page.jobs.push_back(parse_job(q.blob_at(1)));
+  }
+  return page;
+}
+
+std::optional<v1::Job> JobStore::next_queued() {
+  std::lock_guard lock(reader_->mutex);
+  Statement q(reader_->db,
+              "SELECT job FROM jobs WHERE state = ? ORDER BY priority DESC, row ASC LIMIT 1");
+  q.bind(1, std::int64_t(v1::Job::QUEUED));
+  if (q.step() != SQLITE_ROW) return std::nullopt;
+  return parse_job(q.blob_at(0));
+}
+
+std::vector<v1::Job> JobStore::in_state(v1::Job::State state) {
+  std::lock_guard lock(reader_->mutex);
+  Statement q(reader_->db, "SELECT job FROM jobs WHERE state = ? ORDER BY row");
+  q.bind(1, std::int64_t(state));
+  std::vector<v1::Job> out;
+  while (q.step() == SQLITE_ROW) out.push_back(parse_job(q.blob_at(0)));
+  return out;
+}
+
+std::uint64_t JobStore::count_queued(const std::string& owner) {
+  std::lock_guard lock(reader_->mutex);
+  Statement q(reader_->db, "SELECT COUNT(*) FROM jobs WHERE owner = ? AND state = ?");
+  q.bind(1, owner).bind(2, std::int64_t(v1::Job::QUEUED));
+  return q.step() == SQLITE_ROW ? std::uint64_t(q.int_at(0)) : 0;
+}
+
+std::map<v1::Job::State, std::uint64_t> JobStore::count_by_state() {
+  std::lock_guard lock(reader_->mutex);
+  Statement q(reader_->db, "SELECT state, COUNT(*) FROM jobs GROUP BY state");
+  std::map<v1::Job::State, std::uint64_t> out;
+  while (q.step() == SQLITE_ROW) out[v1::Job::State(q.int_at(0))] = std::uint64_t(q.int_at(1));
+  return out;
+}
+
+}  // namespace ldem::server

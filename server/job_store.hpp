@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: Apache-2.0
+// The durable queue: jobs, their scenarios, labels and event logs in one
+// SQLite database (WAL, synchronous=FULL: a committed write survives a crash
+// of the process or the machine). Thread-safe: writes go through one
+// connection, reads through another, each behind its own mutex, so readers
+// are not held up by a writer's fsync.
+#pragma once
+
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/status.hpp"
+#include "ldem/v1/service.pb.h"
+
+namespace ldem::server {
+
+struct JobPage {
+  std::vector<v1::Job> jobs;
+  std::int64_t last_row = 0;  // row of the last job returned (the page cursor)
+  bool more = false;          // another page follows
+};
+
+struct ListQuery {
+  std::optional<std::string> owner;  // none: every owner's jobs
+  v1::Job::State state = v1::Job::STATE_UNSPECIFIED;
+  std::map<std::string, std::string> labels;
+  std::int64_t before_row = 0;  // 0: from the newest
+  int limit = 50;
+};
+
+/// A job that was already there for the same owner and request id.
+struct InsertOutcome {
+  v1::Job job;
+  bool created = false;
+};
+
+class JobStore {
+ public:
+  /// Opens (creating if needed) the database file and its schema.
+  static Result<std::unique_ptr<JobStore>> open(const std::filesystem::path& file);
+  ~JobStore();
+  JobStore(const JobStore&) = delete;
+  JobStore& operator=(const JobStore&) = delete;
+
+  /// Stores a new job with its scenario and first events, or, when the owner
+  /// already has a job with the same non-empty request id, returns that one.
+  Result<InsertOutcome> insert(const v1::Job& job, const v1::Scenario& scenario,
+                               const std::vector<v1::JobEvent>& events);
+  /// Replaces the job's record (if `job` is given) and appends `events`, in
+  /// one transaction.
+  Status commit(const std::string& job_id, const v1::Job* job,
+                const std::vector<v1::JobEvent>& events);
+  /// Deletes the job, its labels and its events.
+  Status remove(const std::string& job_id);
+
+  std::optional<v1::Job> get(const std::string& job_id);
+  /// The owner's job submitted with `request_id` (AIP-155), if any.
+  std::optional<v1::Job> find_by_request(const std::string& owner, const std::string& request_id);
+  std::optional<v1::Scenario> scenario(const std::string& job_id);
+  /// The job's events with sequence >= `from`, at most `limit`, in order.
+  std::vector<v1::JobEvent> events(const std::string& job_id, std::uint64_t from,
+                                   std::size_t limit);
+  /// The highest event sequence of the job (0: none).
+  std::uint64_t last_sequence(const std::string& job_id);
+
+  JobPage list(const ListQuery& query);
+  /// The QUEUED job to run next: highest priority, then oldest.
+  std::optional<v1::Job> next_queued();
+  std::vector<v1::Job> in_state(v1::Job::State state);
+  std::uint64_t count_queued(const std::string& owner);
+  std::map<v1::Job::State, std::uint64_t> count_by_state();
+
+ private:
+  struct Connection;
+  JobStore(std::unique_ptr<Connection> writer, std::unique_ptr<Connection> reader);
+  std::unique_ptr<Connection> writer_, reader_;
+};
+
+}  // namespace ldem::server

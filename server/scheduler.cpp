@@ -1,0 +1,521 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "scheduler.hpp"
+
+#include <google/protobuf/util/time_util.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "proto_convert.hpp"
+#include "sha256.hpp"
+
+namespace ldem::server {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// A running job that ignores SIGTERM this long gets SIGKILL.
+constexpr auto kCancelGrace = std::chrono::seconds(5);
+// Events handed to the event log in one transaction at most.
+constexpr std::size_t kMaxBatch = 256;
+
+bool is_terminal(v1::Job::State state) {
+  return state == v1::Job::SUCCEEDED || state == v1::Job::FAILED || state == v1::Job::CANCELLED;
+}
+
+v1::JobEvent state_change(v1::Job::State state, int attempt, std::string message,
+                          const v1::Failure* failure = nullptr) {
+  v1::JobEvent e;
+  e.set_attempt(attempt);
+  auto* change = e.mutable_state_change();
+  change->set_state(state);
+  change->set_attempt(attempt);
+  change->set_message(std::move(message));
+  if (failure) *change->mutable_failure() = *failure;
+  return e;
+}
+
+// The last two events of every job: its terminal state and the outcome.
+void end_job(v1::Job& job, v1::Job::State state, const std::string& message,
+             std::vector<v1::JobEvent>& events) {
+  job.set_state(state);
+  *job.mutable_end_time() = now_timestamp();
+  const v1::Failure* failure = state == v1::Job::FAILED ? &job.failure() : nullptr;
+  events.push_back(state_change(state, job.attempt(), message, failure));
+  v1::JobEvent outcome;
+  outcome.set_attempt(job.attempt());
+  outcome.mutable_outcome()->set_state(state);
+  if (failure) *outcome.mutable_outcome()->mutable_failure() = *failure;
+  if (state == v1::Job::SUCCEEDED) *outcome.mutable_outcome()->mutable_result() = job.result();
+  events.push_back(std::move(outcome));
+}
+
+void remove_quietly(const fs::path& path) {
+  std::error_code ignored;
+  fs::remove(path, ignored);
+}
+
+}  // namespace
+
+Scheduler::Scheduler(const v1::DaemonConfig& config, fs::path worker_binary, JobPaths paths,
+                     JobStore& store, EventLog& log, Metrics& metrics)
+    : config_(config),
+      worker_binary_(std::move(worker_binary)),
+      paths_(std::move(paths)),
+      store_(store),
+      log_(log),
+      metrics_(metrics) {}
+
+Scheduler::~Scheduler() {
+  if (thread_.joinable()) shutdown();
+}
+
+Result<v1::Job> Scheduler::update(const std::string& job_id, const Change& change) {
+  std::lock_guard lock(job_mutex_);
+  std::optional<v1::Job> job = store_.get(job_id);
+  if (!job) return Status(StatusCode::kNotFound, "no job " + job_id, "JOB_NOT_FOUND");
+  std::vector<v1::JobEvent> events;
+  Status changed = change(*job, events);
+  if (!changed.ok()) return changed;
+  *job->mutable_update_time() = now_timestamp();
+  for (v1::JobEvent& e : events) {
+    if (e.attempt() == 0) e.set_attempt(job->attempt());
+  }
+  auto published = log_.publish(job_id, std::move(events), &*job);
+  if (!published.ok()) return published.status();
+  return *std::move(job);
+}
+
+Status Scheduler::recover() {
+  for (const v1::Job& interrupted : store_.in_state(v1::Job::RUNNING)) {
+    const int max_attempts = int(config_.max_attempts());
+    auto recovered = update(interrupted.job_id(), [&](v1::Job& job, auto& events) {
+      job.set_cancel_requested(false);
+      if (job.attempt() >= max_attempts) {
+        *job.mutable_failure() =
+            make_failure("TOO_MANY_ATTEMPTS",
+                         "the daemon stopped while the job ran, " + std::to_string(job.attempt()) +
+                             " times; max_attempts is " + std::to_string(max_attempts));
+        end_job(job, v1::Job::FAILED, job.failure().message(), events);
+      } else {
+        job.set_state(v1::Job::QUEUED);
+        events.push_back(state_change(
+            v1::Job::QUEUED, job.attempt(),
+            "re-queued: the daemon stopped during attempt " + std::to_string(job.attempt()) +
+                (job.checkpoint_step() > 0 ? "; resumes from the checkpoint at step " +
+                                                 std::to_string(job.checkpoint_step())
+                                           : "")));
+      }
+      return Status{};
+    });
+    if (!recovered.ok()) return recovered.status();
+    spdlog::info("job {}: RUNNING -> {} after a restart (attempt {})", interrupted.job_id(),
+                 v1::Job::State_Name(recovered->state()), recovered->attempt());
+    if (is_terminal(recovered->state())) remove_quietly(paths_.checkpoint(interrupted.job_id()));
+  }
+  // A result is complete only under its final name; a `.partial` file is what
+  // a worker left when it was killed.
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(paths_.results, ec)) {
+    if (entry.path().extension() == ".partial") remove_quietly(entry.path());
+  }
+  return {};
+}
+
+void Scheduler::start() { thread_ = std::thread(&Scheduler::loop, this); }
+
+void Scheduler::wake() {
+  {
+    std::lock_guard lock(mutex_);
+    wake_ = true;
+  }
+  changed_.notify_all();
+}
+
+bool Scheduler::start_next() {
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_ || running_.size() >= config_.concurrency()) return false;
+  }
+  const std::optional<v1::Job> next = store_.next_queued();
+  if (!next) return false;
+  const std::string id = next->job_id();
+  const fs::path checkpoint = paths_.checkpoint(id);
+  const bool checkpoints = config_.checkpoint_interval_seconds() > 0;
+  const bool resume = checkpoints && fs::exists(checkpoint);
+
+  // Holding job_mutex_ from the state check to the worker's entry in
+  // running_, so that a cancel sees either a QUEUED job or a running worker.
+  std::lock_guard job_lock(job_mutex_);
+  std::optional<v1::Job> job = store_.get(id);
+  if (!job || job->state() != v1::Job::QUEUED) return true;
+  const std::optional<v1::Scenario> scenario = store_.scenario(id);
+  job->set_attempt(job->attempt() + 1);
+  job->set_state(v1::Job::RUNNING);
+  *job->mutable_start_time() = now_timestamp();
+  *job->mutable_update_time() = job->start_time();
+  std::string message = "attempt " + std::to_string(job->attempt());
+  if (resume)
+    message += ", resuming from the checkpoint at step " + std::to_string(job->checkpoint_step());
+  std::vector<v1::JobEvent> events{state_change(v1::Job::RUNNING, job->attempt(), message)};
+
+  v1::WorkerStart start;
+  start.set_job_id(id);
+  start.set_attempt(job->attempt());
+  if (scenario) *start.mutable_scenario() = *scenario;
+  start.set_result_path(paths_.result(id).string());
+  start.set_threads(config_.worker_threads());
+  start.set_progress_interval_seconds(config_.progress_interval_seconds());
+  if (checkpoints) {
+    start.set_checkpoint_path(checkpoint.string());
+    start.set_checkpoint_interval_seconds(config_.checkpoint_interval_seconds());
+  }
+  if (resume) start.set_resume_from(checkpoint.string());
+
+  auto worker =
+      scenario
+          ? WorkerProcess::spawn(worker_binary_, start, config_.worker_memory_limit_bytes())
+          : Result<std::unique_ptr<WorkerProcess>>(Status(StatusCode::kDataLoss,
+                                                          "the job's scenario is missing from the "
+                                                          "database",
+                                                          "INTERNAL"));
+  if (!worker.ok()) {
+    *job->mutable_failure() = failure_from(worker.status());
+    end_job(*job, v1::Job::FAILED, job->failure().message(), events);
+    spdlog::error("job {}: QUEUED -> FAILED: {}", id, job->failure().message());
+  } else {
+    spdlog::info("job {}: QUEUED -> RUNNING ({}, worker pid {})", id, message,
+                 worker.value()->pid());
+  }
+  auto published = log_.publish(id, std::move(events), &*job);
+  if (!published.ok()) {
+    spdlog::error("job {}: cannot record its start: {}", id, published.status().to_string());
+    return false;
+  }
+  if (worker.ok()) {
+    std::lock_guard lock(mutex_);
+    Running& r = running_[id];
+    r.worker = std::move(worker).value();
+    r.thread = std::thread(&Scheduler::supervise, this, id, job->attempt(), std::ref(*r.worker));
+  }
+  return true;
+}
+
+void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker) {
+  std::optional<v1::WorkerOutcome> outcome;
+  std::vector<v1::JobEvent> batch;
+  std::optional<v1::Progress> progress;
+  std::optional<std::uint64_t> checkpoint_step;
+  std::uint64_t last_step = 0;
+  auto flush = [&] {
+    if (batch.empty() && !progress && !checkpoint_step) return;
+    Status stored;
+    if (progress || checkpoint_step) {
+      stored = update(job_id, [&](v1::Job& job, auto& events) {
+                 if (progress) *job.mutable_progress() = *progress;
+                 if (checkpoint_step) job.set_checkpoint_step(*checkpoint_step);
+                 events = std::move(batch);
+                 return Status{};
+               }).status();
+    } else {
+      stored = log_.publish(job_id, std::move(batch)).status();
+    }
+    if (!stored.ok()) spdlog::error("job {}: cannot store events: {}", job_id, stored.to_string());
+    if (progress) {
+      std::lock_guard lock(mutex_);
+      Running& r = running_[job_id];
+      r.steps_per_second = progress->steps_per_second();
+      r.bar_updates_per_second = progress->bar_updates_per_second();
+    }
+    batch.clear();
+    progress.reset();
+    checkpoint_step.reset();
+  };
+  while (auto event = worker.next_event()) {
+    v1::JobEvent e;
+    e.set_attempt(attempt);
+    switch (event->kind_case()) {
+      case v1::WorkerEvent::kProgress:
+        if (event->progress().step() > last_step) {
+          metrics_.steps_done(double(event->progress().step() - last_step));
+          last_step = event->progress().step();
+        }
+        progress = event->progress();
+        *e.mutable_progress() = event->progress();
+        break;
+      case v1::WorkerEvent::kEnergy:
+        *e.mutable_energy() = event->energy();
+        break;
+      case v1::WorkerEvent::kWarning:
+        e.set_warning(event->warning());
+        break;
+      case v1::WorkerEvent::kCheckpoint:
+        checkpoint_step = event->checkpoint().step();
+        *e.mutable_checkpoint() = event->checkpoint();
+        break;
+      case v1::WorkerEvent::kOutcome:
+        outcome = event->outcome();
+        break;
+      case v1::WorkerEvent::KIND_NOT_SET:
+        break;
+    }
+    if (e.kind_case() != v1::JobEvent::KIND_NOT_SET) batch.push_back(std::move(e));
+    if (outcome || batch.size() >= kMaxBatch || !worker.has_event_ready()) flush();
+  }
+  flush();
+  const WorkerExit exit = worker.wait();
+  finish(job_id, outcome, exit);
+  {
+    std::lock_guard lock(mutex_);
+    running_[job_id].finished = true;
+  }
+  changed_.notify_all();
+}
+
+void Scheduler::finish(const std::string& job_id, const std::optional<v1::WorkerOutcome>& outcome,
+                       const WorkerExit& exit) {
+  bool stopping;
+  {
+    std::lock_guard lock(mutex_);
+    stopping = stopping_;
+  }
+  // The result's size and hash, computed before the job lock is taken.
+  std::optional<v1::ResultInfo> result;
+  v1::Failure result_failure;
+  if (outcome && outcome->state() == v1::Job::SUCCEEDED) {
+    const fs::path path = paths_.result(job_id);
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    auto hash = sha256_of_file(path);
+    if (ec || !hash.ok()) {
+      result_failure = make_failure("IO_ERROR", "the worker reported success but its result " +
+                                                    path.string() + " cannot be read");
+    } else {
+      result.emplace();
+      result->set_size_bytes(size);
+      result->set_sha256(hash.value());
+      result->set_wall_seconds(outcome->wall_seconds());
+      result->set_bar_updates_per_second(outcome->bar_updates_per_second());
+      result->set_max_relative_residual(outcome->max_relative_residual());
+    }
+  }
+  const auto memory_limit = config_.worker_memory_limit_bytes();
+  auto finished = update(job_id, [&](v1::Job& job, auto& events) {
+    if (job.state() != v1::Job::RUNNING) return Status{};  // deleted or already settled
+    if (stopping && !job.cancel_requested()) {
+      job.set_state(v1::Job::QUEUED);
+      events.push_back(
+          state_change(v1::Job::QUEUED, job.attempt(), "re-queued: the daemon is shutting down"));
+      return Status{};
+    }
+    if (outcome && outcome->state() == v1::Job::SUCCEEDED && result) {
+      *job.mutable_result() = *result;
+      end_job(job, v1::Job::SUCCEEDED, "finished", events);
+    } else if (outcome && outcome->state() == v1::Job::SUCCEEDED) {
+      *job.mutable_failure() = result_failure;
+      end_job(job, v1::Job::FAILED, result_failure.message(), events);
+    } else if (outcome && outcome->state() == v1::Job::FAILED) {
+      *job.mutable_failure() = outcome->failure();
+      end_job(job, v1::Job::FAILED, outcome->failure().message(), events);
+    } else if (outcome || job.cancel_requested()) {
+      end_job(job, v1::Job::CANCELLED, "cancelled", events);
+    } else {
+      std::string message = "the worker process " + exit.describe() + " before it finished";
+      if (exit.signal == SIGKILL) {
+        message += " (SIGKILL comes from an operator or the kernel's out-of-memory killer)";
+      }
+      if (memory_limit > 0 && exit.signal != 0) {
+        message += "; its memory limit was " + std::to_string(memory_limit) +
+                   " bytes (worker_memory_limit_bytes)";
+      }
+      *job.mutable_failure() = make_failure("WORKER_CRASHED", message);
+      end_job(job, v1::Job::FAILED, message, events);
+    }
+    return Status{};
+  });
+  if (!finished.ok()) {
+    spdlog::warn("job {}: worker ended ({}), job not updated: {}", job_id, exit.describe(),
+                 finished.status().message());
+    return;
+  }
+  const v1::Job& job = finished.value();
+  if (is_terminal(job.state())) {
+    remove_quietly(paths_.checkpoint(job_id));
+    metrics_.job_finished(job.state(), seconds_between(job.start_time(), job.end_time()));
+  }
+  if (job.state() == v1::Job::FAILED) {
+    spdlog::warn("job {}: RUNNING -> FAILED ({}): {}", job_id, job.failure().reason(),
+                 job.failure().message());
+  } else {
+    spdlog::info("job {}: RUNNING -> {} (attempt {})", job_id, v1::Job::State_Name(job.state()),
+                 job.attempt());
+  }
+}
+
+Result<v1::Job> Scheduler::cancel(const std::string& job_id) {
+  bool signal_worker = false;
+  auto cancelled = update(job_id, [&](v1::Job& job, auto& events) {
+    if (is_terminal(job.state())) {
+      return Status(StatusCode::kFailedPrecondition,
+                    "job " + job_id + " is already " + v1::Job::State_Name(job.state()),
+                    "JOB_ALREADY_ENDED");
+    }
+    job.set_cancel_requested(true);
+    if (job.state() == v1::Job::QUEUED) {
+      end_job(job, v1::Job::CANCELLED, "cancelled while queued", events);
+    } else {
+      signal_worker = true;
+    }
+    return Status{};
+  });
+  if (!cancelled.ok()) return cancelled;
+  if (signal_worker) {
+    std::lock_guard lock(mutex_);
+    auto it = running_.find(job_id);
+    if (it != running_.end() && !it->second.finished) {
+      it->second.signalled_at = Clock::now();
+      it->second.worker->signal(SIGTERM);
+    }
+    spdlog::info("job {}: cancel requested, worker signalled", job_id);
+  } else {
+    spdlog::info("job {}: QUEUED -> CANCELLED", job_id);
+  }
+  return cancelled;
+}
+
+Status Scheduler::remove(const std::string& job_id) {
+  const std::optional<v1::Job> job = store_.get(job_id);
+  if (!job) return {StatusCode::kNotFound, "no job " + job_id, "JOB_NOT_FOUND"};
+  if (!is_terminal(job->state())) {
+    auto cancelled = cancel(job_id);
+    (void)cancelled;  // it may have ended meanwhile; either way it is stopping
+    std::unique_lock lock(mutex_);
+    changed_.wait_for(lock, kCancelGrace + std::chrono::seconds(2), [&] {
+      auto it = running_.find(job_id);
+      return it == running_.end() || it->second.finished;
+    });
+  }
+  {
+    std::lock_guard job_lock(job_mutex_);
+    Status removed = store_.remove(job_id);
+    if (!removed.ok()) return removed;
+  }
+  log_.forget(job_id);
+  fs::path partial = paths_.result(job_id);
+  partial += ".partial";
+  for (const fs::path& p : {paths_.result(job_id), partial, paths_.checkpoint(job_id)}) {
+    remove_quietly(p);
+  }
+  spdlog::info("job {}: deleted", job_id);
+  return {};
+}
+
+void Scheduler::shutdown() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+    wake_ = true;
+    for (auto& [id, r] : running_) {
+      if (r.finished) continue;
+      r.signalled_at = Clock::now();
+      r.worker->signal(SIGTERM);
+    }
+  }
+  changed_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void Scheduler::refresh_metrics() {
+  metrics_.set_jobs_by_state(store_.count_by_state());
+  std::lock_guard lock(mutex_);
+  double steps = 0, bars = 0;
+  for (const auto& [id, r] : running_) {
+    steps += r.steps_per_second;
+    bars += r.bar_updates_per_second;
+  }
+  metrics_.set_running(double(running_.size()), steps, bars);
+}
+
+void Scheduler::apply_retention() {
+  const auto& policy = config_.retention();
+  if (policy.max_age_days() <= 0 && policy.max_total_bytes() == 0) return;
+  std::vector<v1::Job> kept;
+  for (v1::Job& job : store_.in_state(v1::Job::SUCCEEDED)) {
+    if (!job.result().expired()) kept.push_back(std::move(job));
+  }
+  std::sort(kept.begin(), kept.end(), [](const v1::Job& a, const v1::Job& b) {
+    return seconds_between(b.end_time(), a.end_time()) < 0;  // oldest first
+  });
+  const auto now = now_timestamp();
+  std::uint64_t total = 0;
+  for (const v1::Job& job : kept) total += job.result().size_bytes();
+  for (const v1::Job& job : kept) {
+    const double age_days = seconds_between(job.end_time(), now) / 86400;
+    const bool too_old = policy.max_age_days() > 0 && age_days > policy.max_age_days();
+    const bool too_much = policy.max_total_bytes() > 0 && total > policy.max_total_bytes();
+    if (!too_old && !too_much) continue;
+    auto expired = update(job.job_id(), [](v1::Job& j, auto&) {
+      j.mutable_result()->set_expired(true);
+      return Status{};
+    });
+    if (!expired.ok()) continue;
+    remove_quietly(paths_.result(job.job_id()));
+    total -= job.result().size_bytes();
+    spdlog::info("job {}: result removed by the retention policy ({})", job.job_id(),
+                 too_old ? "older than max_age_days" : "over max_total_bytes");
+  }
+}
+
+void Scheduler::loop() {
+  const auto sweep_every =
+      std::chrono::duration<double>(config_.retention().sweep_interval_seconds());
+  const auto grace = std::chrono::duration<double>(config_.shutdown_grace_seconds());
+  auto last_metrics = Clock::now() - std::chrono::hours(1);
+  auto last_sweep = last_metrics;
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    for (auto it = running_.begin(); it != running_.end();) {
+      if (!it->second.finished) {
+        ++it;
+        continue;
+      }
+      it->second.thread.join();
+      it = running_.erase(it);
+    }
+    if (stopping_ && running_.empty()) break;
+    const auto now = Clock::now();
+    for (auto& [id, r] : running_) {
+      const auto limit = stopping_ ? std::chrono::duration<double>(grace)
+                                   : std::chrono::duration<double>(kCancelGrace);
+      if (r.signalled_at != Clock::time_point{} && now - r.signalled_at > limit) {
+        spdlog::warn("job {}: the worker did not stop after SIGTERM; sending SIGKILL", id);
+        r.worker->signal(SIGKILL);
+        r.signalled_at = now;
+      }
+    }
+    if (!stopping_) {
+      lock.unlock();
+      while (start_next()) {
+      }
+      if (now - last_metrics > std::chrono::seconds(1)) {
+        refresh_metrics();
+        last_metrics = now;
+      }
+      if (now - last_sweep > sweep_every) {
+        apply_retention();
+        last_sweep = now;
+      }
+      lock.lock();
+    }
+    changed_.wait_for(lock, std::chrono::milliseconds(200), [this] {
+      if (wake_) return true;
+      return std::any_of(running_.begin(), running_.end(),
+                         [](const auto& r) { return r.second.finished; });
+    });
+    wake_ = false;
+  }
+}
+
+}  // namespace ldem::server

@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: Apache-2.0
+// Runs queued jobs: a configured number at once, by priority then age, each
+// in its own worker process; turns worker events into job events; restarts
+// interrupted jobs from their checkpoints; applies the retention policy.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "event_log.hpp"
+#include "job_store.hpp"
+#include "ldem/v1/daemon_config.pb.h"
+#include "metrics.hpp"
+#include "worker_process.hpp"
+
+namespace ldem::server {
+
+/// Where a job's files live under the data directory.
+struct JobPaths {
+  std::filesystem::path results, checkpoints;
+  std::filesystem::path result(const std::string& job_id) const {
+    return results / (job_id + ".h5");
+  }
+  std::filesystem::path checkpoint(const std::string& job_id) const {
+    return checkpoints / (job_id + ".ckpt");
+  }
+};
+
+class Scheduler {
+ public:
+  /// `config` has its defaults applied; `worker_binary` is run as
+  /// `<worker_binary> worker --fd 3`. All references are lent and must
+  /// outlive the scheduler.
+  Scheduler(const v1::DaemonConfig& config, std::filesystem::path worker_binary, JobPaths paths,
+            JobStore& store, EventLog& log, Metrics& metrics);
+  ~Scheduler();
+
+  /// Before start(): jobs left RUNNING by a daemon that died are re-queued
+  /// (or FAILED with TOO_MANY_ATTEMPTS after max_attempts starts), and
+  /// half-written result files are removed.
+  Status recover();
+  /// Starts the scheduling thread.
+  void start();
+  /// A job was queued: look at the queue now.
+  void wake();
+
+  /// Reads the job, lets `change` modify it and add events, then publishes
+  /// the events with the new record in one transaction: every change of a
+  /// job record goes through here. A non-ok Status from `change` leaves the
+  /// job as it was and is returned.
+  using Change = std::function<Status(v1::Job&, std::vector<v1::JobEvent>&)>;
+  Result<v1::Job> update(const std::string& job_id, const Change& change);
+
+  /// AIP-151 cancel: QUEUED becomes CANCELLED now; RUNNING is signalled
+  /// (SIGTERM, SIGKILL after 5 s) and becomes CANCELLED when its worker stops.
+  /// A terminal job is kFailedPrecondition; none is kNotFound.
+  Result<v1::Job> cancel(const std::string& job_id);
+  /// Cancels the job if active, waits for its worker, then deletes it, its
+  /// events and its files.
+  Status remove(const std::string& job_id);
+
+  /// Graceful stop: running workers are told to stop and their jobs go back
+  /// to QUEUED (resuming later from their checkpoints); returns once every
+  /// worker has exited (killed after shutdown_grace_seconds).
+  void shutdown();
+
+ private:
+  struct Running {
+    std::unique_ptr<WorkerProcess> worker;
+    std::thread thread;
+    bool finished = false;
+    std::chrono::steady_clock::time_point signalled_at{};
+    double steps_per_second = 0, bar_updates_per_second = 0;
+  };
+
+  void loop();
+  bool start_next();  // true when a job was started
+  void supervise(std::string job_id, int attempt, WorkerProcess& worker);
+  void finish(const std::string& job_id, const std::optional<v1::WorkerOutcome>& outcome,
+              const WorkerExit& exit);
+  void refresh_metrics();
+  void apply_retention();
+
+  const v1::DaemonConfig& config_;
+  const std::filesystem::path worker_binary_;
+  const JobPaths paths_;
+  JobStore& store_;
+  EventLog& log_;
+  Metrics& metrics_;
+
+  std::mutex job_mutex_;  // held across each read-modify-write of a job record
+  std::mutex mutex_;      // the fields below
+  std::condition_variable changed_;
+  std::map<std::string, Running> running_;
+  bool wake_ = false;
+  bool stopping_ = false;
+  std::thread thread_;
+};
+
+}  // namespace ldem::server

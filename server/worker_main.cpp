@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "worker_main.hpp"
+
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <new>
+#include <stop_token>
+#include <thread>
+
+#include "framing.hpp"
+#include "ldem/v1/worker.pb.h"
+#include "model/validate.hpp"
+#include "proto_convert.hpp"
+#include "run/run.hpp"
+
+namespace ldem::server {
+namespace {
+
+// Forwards the run's callbacks to the daemon. A write that fails means the
+// daemon is gone: the run is stopped, nobody would see its result.
+class SocketObserver final : public RunObserver {
+ public:
+  SocketObserver(int fd, std::stop_source& stop) : fd_(fd), stop_(stop) {}
+
+  void on_progress(const Progress& progress) override {
+    v1::WorkerEvent event;
+    *event.mutable_progress() = to_proto(progress);
+    send(event);
+  }
+  void on_energy(const EnergySample& sample) override {
+    v1::WorkerEvent event;
+    *event.mutable_energy() = to_proto(sample);
+    send(event);
+  }
+  void on_warning(std::string_view warning) override {
+    v1::WorkerEvent event;
+    event.set_warning(std::string(warning));
+    send(event);
+  }
+  void on_checkpoint(std::uint64_t step, const std::filesystem::path& path) override {
+    (void)path;  // the daemon knows where it asked for checkpoints
+    v1::WorkerEvent event;
+    event.mutable_checkpoint()->set_step(step);
+    send(event);
+  }
+
+ private:
+  void send(const v1::WorkerEvent& event) {
+    if (!write_message(fd_, event)) stop_.request_stop();
+  }
+  int fd_;
+  std::stop_source& stop_;
+};
+
+v1::WorkerOutcome run_job(const v1::WorkerStart& start, int fd, std::stop_source& stop) {
+  v1::WorkerOutcome outcome;
+  Result<Model> model = validate(start.scenario());
+  if (!model.ok()) {
+    outcome.set_state(v1::Job::FAILED);
+    *outcome.mutable_failure() = failure_from(model.status());
+    return outcome;
+  }
+  RunRequest request;
+  request.model = &model.value();
+  request.output = start.result_path();
+  request.threads = int(start.threads());
+  request.progress_interval_seconds = start.progress_interval_seconds();
+  request.checkpoint.path = start.checkpoint_path();
+  request.checkpoint.interval_seconds = start.checkpoint_interval_seconds();
+  request.resume_from = start.resume_from();
+  SocketObserver observer(fd, stop);
+  Result<RunOutcome> ran = run(request, observer, stop.get_token());
+  if (ran.ok()) {
+    outcome.set_state(v1::Job::SUCCEEDED);
+    outcome.set_wall_seconds(ran->info.wall_seconds);
+    outcome.set_bar_updates_per_second(ran->info.bar_updates_per_second);
+    outcome.set_max_relative_residual(ran->info.max_relative_residual);
+  } else if (ran.status().code() == StatusCode::kCancelled) {
+    outcome.set_state(v1::Job::CANCELLED);
+  } else {
+    outcome.set_state(v1::Job::FAILED);
+    *outcome.mutable_failure() = failure_from(ran.status());
+  }
+  return outcome;
+}
+
+}  // namespace
+
+int worker_main(int fd) {
+  // Die with the daemon: an orphaned worker would only burn CPU on a result
+  // nobody collects (the daemon re-runs the job from its checkpoint).
+  // (Should the daemon die before this line, the start message never comes.)
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+
+  // SIGTERM is the cancel request: taken synchronously by one thread that
+  // asks the run to stop; the run checks between steps.
+  sigset_t term;
+  sigemptyset(&term);
+  sigaddset(&term, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &term, nullptr);
+  static std::stop_source stop;  // outlives the detached thread
+  std::thread([term] {
+    int signal = 0;
+    if (sigwait(&term, &signal) == 0) stop.request_stop();
+  }).detach();
+
+  v1::WorkerStart start;
+  MessageReader reader(fd);
+  if (reader.read(start) != MessageReader::Result::Message) {
+    spdlog::error("worker: no start message from the daemon");
+    return 1;
+  }
+  spdlog::set_level(spdlog::level::warn);
+  v1::WorkerEvent last;
+  try {
+    *last.mutable_outcome() = run_job(start, fd, stop);
+  } catch (const std::bad_alloc&) {
+    // Under the daemon's RLIMIT_AS an allocation that does not fit throws.
+    last.mutable_outcome()->set_state(v1::Job::FAILED);
+    *last.mutable_outcome()->mutable_failure() =
+        make_failure("OUT_OF_MEMORY",
+                     "out of memory: the run needs more memory than the worker's limit allows "
+                     "(`ldemctl validate` prints the estimate)");
+  }
+  return write_message(fd, last) ? 0 : 1;
+}
+
+}  // namespace ldem::server

@@ -267,6 +267,36 @@ TEST_F(CheckpointRun, RunInterruptedTwiceStillMatches) {
   expect_identical(dir_ / "whole.h5", dir_ / "resumed.h5");
 }
 
+TEST_F(CheckpointRun, DamagedRunResumesBitwise) {
+  // Brittle bars near the source: they soften and break during the run.
+  std::string text = kScenario;
+  const std::string damping = "damping_ratio: 0.02";
+  text.replace(text.find(damping), damping.size(),
+               damping +
+                   " damage { mean_fracture_energy: 1 fracture_energy_cv: 0.3 peak_strain: 1e-4"
+                   " correlation_length { x: 1 y: 1 z: 1 } seed: 7 }");
+  const Model damaged = model_of(text);
+  NoOp observer;
+  ASSERT_TRUE(run(request_for(damaged, dir_ / "whole_damaged.h5"), observer).ok());
+  EXPECT_EQ(run_and_cancel(damaged, dir_ / "a.h5", dir_ / "run.ckpt", 90, {}, true).code(),
+            StatusCode::kCancelled);
+  RunRequest r = request_for(damaged, dir_ / "resumed.h5");
+  r.resume_from = dir_ / "run.ckpt";
+  Result<RunOutcome> out = run(r, observer);
+  ASSERT_TRUE(out.ok()) << out.status().to_string();
+  // Bars broke both before and after the checkpoint, and the ledger saw it.
+  std::size_t before = 0, after = 0;
+  for (double t : out->records.damage.break_time) {
+    if (!std::isnan(t)) (t < 90 * damaged.report.dt ? before : after) += 1;
+  }
+  EXPECT_GT(before, 0u);
+  EXPECT_GT(after, 0u);
+  expect_identical(dir_ / "whole_damaged.h5", dir_ / "resumed.h5");
+  const testing::Hdf5Contents contents = testing::read_hdf5_contents(dir_ / "resumed.h5");
+  EXPECT_EQ(contents.entries.count("/damage/break_time"), 1u);
+  EXPECT_EQ(contents.entries.count("/energy/fracture"), 1u);
+}
+
 TEST_F(CheckpointRun, CheckpointAtStepZeroResumesFromTheStart) {
   // A run cancelled before its first step leaves a checkpoint of step 0.
   std::stop_source stop;

@@ -16,7 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "io/result_writer.hpp"
 #include "io/scenario_file.hpp"
+#include "lattice/lattice.hpp"
 #include "model/validate.hpp"
 #include "run/run.hpp"
 #include "support/hdf5_compare.hpp"
@@ -486,6 +488,37 @@ TEST_F(CheckpointRun, UnwritableCheckpointPathFailsTheRun) {
   EXPECT_NE(out.status().message().find("missing_dir/run.ckpt"), std::string::npos)
       << out.status().message();
   EXPECT_FALSE(fs::exists(dir_ / "a.h5"));
+}
+
+TEST_F(CheckpointRun, ResultWriterReadsBackOnlySnapshotsItWrote) {
+  const Lattice lattice = assemble(model_);
+  Result<std::unique_ptr<ResultWriter>> writer =
+      ResultWriter::create(dir_ / "w.h5", model_, lattice);
+  ASSERT_TRUE(writer.ok()) << writer.status().to_string();
+  Snapshot snapshot;
+  snapshot.time = 0.25;
+  snapshot.step = 3;
+  auto fill = [](std::vector<double>& v, std::size_t n, double base) {
+    for (std::size_t i = 0; i < n; ++i) v.push_back(base + double(i));
+  };
+  fill(snapshot.corner_displacement, 3 * lattice.grid.corner_count(), 0.5);
+  fill(snapshot.corner_velocity, 3 * lattice.grid.corner_count(), -7);
+  fill(snapshot.centre_displacement, 3 * lattice.grid.centre_count(), 1e-3);
+  fill(snapshot.centre_velocity, 3 * lattice.grid.centre_count(), 42);
+  ASSERT_TRUE(writer.value()->write_snapshot(snapshot).ok());
+  Result<Snapshot> back = writer.value()->read_snapshot(0);
+  ASSERT_TRUE(back.ok()) << back.status().to_string();
+  EXPECT_EQ(back->time, snapshot.time);
+  EXPECT_EQ(back->step, snapshot.step);
+  EXPECT_EQ(back->corner_displacement, snapshot.corner_displacement);
+  EXPECT_EQ(back->corner_velocity, snapshot.corner_velocity);
+  EXPECT_EQ(back->centre_displacement, snapshot.centre_displacement);
+  EXPECT_EQ(back->centre_velocity, snapshot.centre_velocity);
+  Result<Snapshot> missing = writer.value()->read_snapshot(1);
+  EXPECT_EQ(missing.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(missing.status().message().find("no snapshot 1 to read back (1 written"),
+            std::string::npos)
+      << missing.status().message();
 }
 
 // --- The file format ------------------------------------------------------------

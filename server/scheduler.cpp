@@ -57,6 +57,14 @@ void remove_quietly(const fs::path& path) {
   fs::remove(path, ignored);
 }
 
+// The checkpoint and the `.partial` a killed writer may have left beside it.
+void remove_checkpoint(const JobPaths& paths, const std::string& job_id) {
+  fs::path checkpoint = paths.checkpoint(job_id);
+  remove_quietly(checkpoint);
+  checkpoint += ".partial";
+  remove_quietly(checkpoint);
+}
+
 }  // namespace
 
 Scheduler::Scheduler(const v1::DaemonConfig& config, fs::path worker_binary, JobPaths paths,
@@ -113,7 +121,7 @@ Status Scheduler::recover() {
     if (!recovered.ok()) return recovered.status();
     spdlog::info("job {}: RUNNING -> {} after a restart (attempt {})", interrupted.job_id(),
                  v1::Job::State_Name(recovered->state()), recovered->attempt());
-    if (is_terminal(recovered->state())) remove_quietly(paths_.checkpoint(interrupted.job_id()));
+    if (is_terminal(recovered->state())) remove_checkpoint(paths_, interrupted.job_id());
   }
   // A result is complete only under its final name; a `.partial` file is what
   // a worker left when it was killed.
@@ -342,7 +350,7 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
   }
   const v1::Job& job = finished.value();
   if (is_terminal(job.state())) {
-    remove_quietly(paths_.checkpoint(job_id));
+    remove_checkpoint(paths_, job_id);
     metrics_.job_finished(job.state(), seconds_between(job.start_time(), job.end_time()));
   }
   if (job.state() == v1::Job::FAILED) {
@@ -405,9 +413,9 @@ Status Scheduler::remove(const std::string& job_id) {
   log_.forget(job_id);
   fs::path partial = paths_.result(job_id);
   partial += ".partial";
-  for (const fs::path& p : {paths_.result(job_id), partial, paths_.checkpoint(job_id)}) {
-    remove_quietly(p);
-  }
+  remove_quietly(paths_.result(job_id));
+  remove_quietly(partial);
+  remove_checkpoint(paths_, job_id);
   spdlog::info("job {}: deleted", job_id);
   return {};
 }

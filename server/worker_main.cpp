@@ -73,6 +73,15 @@ v1::WorkerOutcome run_job(const v1::WorkerStart& start, int fd, std::stop_source
   request.resume_from = start.resume_from();
   SocketObserver observer(fd, stop);
   Result<RunOutcome> ran = run(request, observer, stop.get_token());
+  // A checkpoint this build cannot use (another ldem version wrote it, say)
+  // costs the work it held, not the job.
+  if (!ran.ok() && !request.resume_from.empty() &&
+      ran.status().reason().rfind("CHECKPOINT_", 0) == 0) {
+    observer.on_warning("the checkpoint cannot be used (" + ran.status().message() +
+                        "): starting again from step 0");
+    request.resume_from.clear();
+    ran = run(request, observer, stop.get_token());
+  }
   if (ran.ok()) {
     outcome.set_state(v1::Job::SUCCEEDED);
     outcome.set_wall_seconds(ran->info.wall_seconds);

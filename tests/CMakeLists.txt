@@ -14,12 +14,25 @@ foreach(src ${LDEM_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE
     LDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LDEM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   if(rel MATCHES "^client/")
-    target_compile_definitions(${name} PRIVATE LDEMCTL_PATH="$<TARGET_FILE:ldemctl>")
-    add_dependencies(${name} ldemctl)
+    target_compile_definitions(${name} PRIVATE LDEMCTL_PATH="$<TARGET_FILE:ldemctl>"
+                                               LDEMD_PATH="$<TARGET_FILE:ldemd>")
+    add_dependencies(${name} ldemctl ldemd)
   endif()
-  if(rel MATCHES "^validation/")
+  if(rel MATCHES "^server/")
+    target_link_libraries(${name} PRIVATE ldem_server)
+    target_compile_definitions(${name} PRIVATE LDEMD_PATH="$<TARGET_FILE:ldemd>")
+    add_dependencies(${name} ldemd)
+    gtest_discover_tests(${name} PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)
+  elseif(rel MATCHES "^validation/")
     gtest_discover_tests(${name} PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
   else()
     gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# The Python example (examples/python/) against a real daemon, with the
+# stubs that python/ generates.
+add_test(NAME python.submit_and_plot
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/submit_and_plot_test.sh
+          $<TARGET_FILE:ldemd> ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR})
+set_tests_properties(python.submit_and_plot PROPERTIES LABELS unit TIMEOUT 300)

@@ -1,0 +1,287 @@
+// SPDX-License-Identifier: Apache-2.0
+// Test support for the server tests: a real ldemd on a loopback port in a
+// temporary data directory, gRPC stubs to it, and small helpers (scenarios,
+// watching, fetching, hashing).
+#pragma once
+
+#include <fcntl.h>
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/scenario_file.hpp"
+#include "ldem/v1/service.grpc.pb.h"
+#include "sha256.hpp"
+
+extern char** environ;
+
+namespace ldem::testing {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+/// Under ThreadSanitizer the solver is several times slower: long jobs are
+/// made shorter by this factor so that the tests take seconds there too.
+#if defined(__SANITIZE_THREAD__)
+inline constexpr double kSlowdown = 8;
+inline constexpr bool kUnderTsan = true;
+#else
+inline constexpr double kSlowdown = 1;
+inline constexpr bool kUnderTsan = false;
+#endif
+
+/// A fresh directory under the system's temp dir, removed at the end.
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    path_ =
+        fs::temp_directory_path() / ("ldemd-test-" + std::to_string(rd()) + std::to_string(rd()));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+/// The small scenario of tests/data (351 nodes, 1790 bars), with its end
+/// time set to `end_time` seconds (0.05 s: 79 steps).
+inline v1::Scenario small_scenario(double end_time = 0.05) {
+  auto loaded = load_scenario(fs::path(LDEM_TEST_DATA_DIR) / "small_valid.textproto");
+  EXPECT_TRUE(loaded.ok()) << loaded.status().to_string();
+  v1::Scenario s = loaded.value();
+  s.mutable_time()->set_end_time(end_time);
+  return s;
+}
+
+/// A scenario that runs for some seconds in this build (thousands of steps).
+inline v1::Scenario long_scenario(double seconds_in_release = 4) {
+  return small_scenario(seconds_in_release * 1.6 / kSlowdown);
+}
+
+/// One ldemd process. Arguments beyond the defaults (a loopback port chosen
+/// by the system, one solver thread per worker, frequent progress) are added
+/// by the test; the data directory survives restarts of the same object.
+class Daemon {
+ public:
+  explicit Daemon(std::vector<std::string> args = {}) : args_(std::move(args)) { start(); }
+  ~Daemon() {
+    if (pid_ > 0) stop(SIGKILL);
+  }
+
+  /// Starts the daemon and waits until it listens. Fails the test if it does
+  /// not within 30 s.
+  void start() {
+    fs::remove(dir_.path() / "ldemd.port");
+    std::vector<std::string> argv = {LDEMD_PATH, "--data-dir",          dir_.path().string(),
+                                     "--listen", "127.0.0.1:0",         "--worker-threads",
+                                     "1",        "--progress-interval", "0.05"};
+    argv.insert(argv.end(), args_.begin(), args_.end());
+    std::vector<char*> raw;
+    for (auto& a : argv) raw.push_back(a.data());
+    raw.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    const std::string log = log_path().string();
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    ASSERT_EQ(posix_spawn(&pid_, raw[0], &actions, nullptr, raw.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&actions);
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (!fs::exists(dir_.path() / "ldemd.port")) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        FAIL() << "ldemd exited at start; its log:\n" << log_text();
+      }
+      if (std::chrono::steady_clock::now() > deadline)
+        FAIL() << "ldemd did not start:\n" << log_text();
+      std::this_thread::sleep_for(20ms);
+    }
+    std::ifstream in(dir_.path() / "ldemd.port");
+    in >> port_;
+    channels_.clear();
+  }
+
+  /// Sends `signal` and reaps the daemon. Returns its exit code, or
+  /// 128 + signal when a signal ended it.
+  int stop(int signal = SIGTERM) {
+    if (pid_ <= 0) return -1;
+    kill(pid_, signal);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
+  std::shared_ptr<grpc::Channel> channel() {
+    if (channels_.empty()) {
+      channels_.push_back(grpc::CreateChannel("127.0.0.1:" + std::to_string(port_),
+                                              grpc::InsecureChannelCredentials()));
+    }
+    return channels_.front();
+  }
+  std::unique_ptr<v1::JobService::Stub> stub() { return v1::JobService::NewStub(channel()); }
+
+  const fs::path& data_dir() const { return dir_.path(); }
+  fs::path log_path() const { return dir_.path() / "ldemd.log"; }
+  std::string log_text() const {
+    std::ifstream in(log_path());
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  int port() const { return port_; }
+  pid_t pid() const { return pid_; }
+
+ private:
+  TempDir dir_;
+  std::vector<std::string> args_;
+  pid_t pid_ = -1;
+  int port_ = 0;
+  std::vector<std::shared_ptr<grpc::Channel>> channels_;
+};
+
+/// A client context with `token` as bearer token (none when empty) and a
+/// deadline, so that a hung daemon fails the test instead of blocking it.
+inline std::unique_ptr<grpc::ClientContext> context(const std::string& token = "",
+                                                    std::chrono::seconds deadline = 120s) {
+  auto c = std::make_unique<grpc::ClientContext>();
+  c->set_deadline(std::chrono::system_clock::now() + deadline);
+  if (!token.empty()) c->AddMetadata("authorization", "Bearer " + token);
+  return c;
+}
+
+inline v1::Job submit(v1::JobService::Stub& stub, const v1::Scenario& scenario,
+                      const std::string& token = "", int priority = 0) {
+  v1::SubmitJobRequest request;
+  *request.mutable_scenario() = scenario;
+  request.set_priority(priority);
+  v1::Job job;
+  const grpc::Status status = stub.SubmitJob(context(token).get(), request, &job);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  return job;
+}
+
+inline std::optional<v1::Job> get_job(v1::JobService::Stub& stub, const std::string& id,
+                                      const std::string& token = "") {
+  v1::GetJobRequest request;
+  request.set_job_id(id);
+  v1::Job job;
+  if (!stub.GetJob(context(token).get(), request, &job).ok()) return std::nullopt;
+  return job;
+}
+
+/// Polls until the job is in `state` (or `timeout` passes); returns the job.
+inline v1::Job wait_for_state(v1::JobService::Stub& stub, const std::string& id,
+                              v1::Job::State state, std::chrono::seconds timeout = 120s) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::optional<v1::Job> job;
+  while (std::chrono::steady_clock::now() < deadline) {
+    job = get_job(stub, id);
+    if (job && job->state() == state) return *job;
+    std::this_thread::sleep_for(20ms);
+  }
+  ADD_FAILURE() << "job " << id << " never reached " << v1::Job::State_Name(state)
+                << (job ? ", it is " + v1::Job::State_Name(job->state()) : ", it is gone");
+  return job.value_or(v1::Job{});
+}
+
+/// Polls until the running job has made progress past `step`.
+inline void wait_for_step(v1::JobService::Stub& stub, const std::string& id, std::uint64_t step,
+                          std::chrono::seconds timeout = 120s) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto job = get_job(stub, id);
+    if (job && job->progress().step() > step) return;
+    std::this_thread::sleep_for(20ms);
+  }
+  ADD_FAILURE() << "job " << id << " did not pass step " << step;
+}
+
+/// Every event of a WatchJob stream from `from` until the stream ends.
+struct Watched {
+  std::vector<v1::JobEvent> events;
+  grpc::Status status;
+};
+inline Watched watch(v1::JobService::Stub& stub, const std::string& id, std::uint64_t from = 0,
+                     const std::string& token = "") {
+  v1::WatchJobRequest request;
+  request.set_job_id(id);
+  request.set_from_sequence(from);
+  auto ctx = context(token);
+  auto reader = stub.WatchJob(ctx.get(), request);
+  Watched w;
+  v1::JobEvent e;
+  while (reader->Read(&e)) w.events.push_back(e);
+  w.status = reader->Finish();
+  return w;
+}
+
+/// The result's bytes from `offset`, and the status of the stream.
+struct Fetched {
+  std::string data;
+  std::uint64_t total_size = 0;
+  std::string sha256;
+  grpc::Status status;
+};
+inline Fetched fetch(v1::JobService::Stub& stub, const std::string& id, std::uint64_t offset = 0,
+                     const std::string& token = "") {
+  v1::FetchResultRequest request;
+  request.set_job_id(id);
+  request.set_offset(offset);
+  auto ctx = context(token);
+  auto reader = stub.FetchResult(ctx.get(), request);
+  Fetched f;
+  v1::ResultChunk chunk;
+  while (reader->Read(&chunk)) {
+    EXPECT_EQ(chunk.offset(), offset + f.data.size());
+    f.data += chunk.data();
+    f.total_size = chunk.total_size();
+    f.sha256 = chunk.sha256();
+  }
+  f.status = reader->Finish();
+  return f;
+}
+
+inline std::string write_file(const fs::path& path, const std::string& data) {
+  std::ofstream(path, std::ios::binary) << data;
+  auto hash = server::sha256_of_file(path);
+  return hash.ok() ? hash.value() : "";
+}
+
+/// Runs a shell command, returning its exit code.
+inline int shell(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// The ErrorDetail reason in a failed call's trailers.
+inline std::string error_reason(const grpc::ClientContext& ctx) {
+  const auto& trailers = ctx.GetServerTrailingMetadata();
+  const auto it = trailers.find("ldem-error-bin");
+  if (it == trailers.end()) return "";
+  v1::ErrorDetail detail;
+  detail.ParseFromArray(it->second.data(), int(it->second.size()));
+  return detail.reason();
+}
+
+}  // namespace ldem::testing

@@ -166,9 +166,10 @@ int run_daemon(const v1::DaemonConfig& config) {
   spdlog::info("{} received: stopping (running jobs go back to the queue)", ::strsignal(signal));
   service.stop_accepting();
   server->GetHealthCheckService()->SetServingStatus(false);
-  // Open streams (watchers, fetches) are cancelled after a short grace.
-  server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  // Workers first, while watchers still hear of the re-queue; then open
+  // streams (watchers, fetches) are cancelled after a short grace.
   scheduler.shutdown();
+  server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   server->Wait();
   spdlog::info("stopped cleanly");
   ::close(lock_fd);

@@ -57,6 +57,15 @@ void remove_quietly(const fs::path& path) {
   fs::remove(path, ignored);
 }
 
+// The result file, its XDMF sidecar and a `.partial` a killed writer left.
+void remove_result(const JobPaths& paths, const std::string& job_id) {
+  fs::path result = paths.result(job_id);
+  remove_quietly(result);
+  remove_quietly(fs::path(result).replace_extension(".xmf"));
+  result += ".partial";
+  remove_quietly(result);
+}
+
 // The checkpoint and the `.partial` a killed writer may have left beside it.
 void remove_checkpoint(const JobPaths& paths, const std::string& job_id) {
   fs::path checkpoint = paths.checkpoint(job_id);
@@ -411,10 +420,7 @@ Status Scheduler::remove(const std::string& job_id) {
     if (!removed.ok()) return removed;
   }
   log_.forget(job_id);
-  fs::path partial = paths_.result(job_id);
-  partial += ".partial";
-  remove_quietly(paths_.result(job_id));
-  remove_quietly(partial);
+  remove_result(paths_, job_id);
   remove_checkpoint(paths_, job_id);
   spdlog::info("job {}: deleted", job_id);
   return {};
@@ -469,7 +475,7 @@ void Scheduler::apply_retention() {
       return Status{};
     });
     if (!expired.ok()) continue;
-    remove_quietly(paths_.result(job.job_id()));
+    remove_result(paths_, job.job_id());
     total -= job.result().size_bytes();
     spdlog::info("job {}: result removed by the retention policy ({})", job.job_id(),
                  too_old ? "older than max_age_days" : "over max_total_bytes");

@@ -27,6 +27,12 @@ bool x_held_everywhere(const Model& model) {
                      [](const ConstraintModel& c) { return c.all_nodes && c.fixed[0]; });
 }
 
+/// Within one cell of the top face, when that face is free.
+bool at_free_top(const Model& model, const Vec3& q) {
+  return model.boundary(Face::ZMax) == BoundaryKind::Free &&
+         model.domain.box().max.z - q.z <= model.domain.cell_size * (1 + 1e-9);
+}
+
 std::optional<double> relative_error(std::optional<double> measured, double theory) {
   if (!measured || !(theory > 0)) {
     return std::nullopt;
@@ -64,10 +70,16 @@ Result<ArrivalSummary> summarise_arrivals(const Model& model,
                   "arrival times: the model has no excitation to measure from");
   }
   const ExcitationModel& source = model.excitations.front();
-  const std::optional<double> source_first = source_pick_time(
-      source.time_function, model.end_time, PickRule::FirstMotion, kFirstMotionFraction);
-  const std::optional<double> source_group = source_pick_time(
-      source.time_function, model.end_time, PickRule::GroupArrival, kGroupArrivalFraction);
+  // The function runs from its stage's start (0 without stages).
+  const double window = model.end_time - source.active_from;
+  std::optional<double> source_first =
+      source_pick_time(source.time_function, window, PickRule::FirstMotion, kFirstMotionFraction);
+  std::optional<double> source_group =
+      source_pick_time(source.time_function, window, PickRule::GroupArrival, kGroupArrivalFraction);
+  if (source_first && source_group) {
+    *source_first += source.active_from;
+    *source_group += source.active_from;
+  }
   if (!source_first || !source_group) {
     return Status(StatusCode::kFailedPrecondition,
                   "arrival times: the time function of excitation " + source.name +
@@ -118,7 +130,11 @@ Result<ArrivalSummary> summarise_arrivals(const Model& model,
     row.theory_r = row.distance / summary.rayleigh_speed;
     row.first_motion_error = relative_error(
         row.first_motion, summary.first_motion_phase == "S" ? row.theory_s : row.theory_p);
-    row.group_arrival_error = relative_error(row.group_arrival, row.theory_r);
+    // The Rayleigh wave travels along the free top face: only there is the
+    // group arrival compared with distance / v_R.
+    if (at_free_top(model, q)) {
+      row.group_arrival_error = relative_error(row.group_arrival, row.theory_r);
+    }
     summary.probes.push_back(std::move(row));
   }
   return summary;

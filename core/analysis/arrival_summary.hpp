@@ -37,7 +37,9 @@ struct ProbeArrivals {
   std::optional<double> first_motion;   // s: first motion of |u| (P, or S; see `phase`)
   std::optional<double> group_arrival;  // s: group arrival of u_z (Rayleigh at the surface)
   double theory_p = 0, theory_s = 0, theory_r = 0;  // s: distance / v_P, v_S, v_R
-  /// first_motion / theory of the first-motion phase - 1, group_arrival / theory_r - 1.
+  /// first_motion / theory of the first-motion phase - 1; group_arrival /
+  /// theory_r - 1 only for probes within one cell of a free top face (z max),
+  /// where the group arrival is the Rayleigh wave's.
   std::optional<double> first_motion_error, group_arrival_error;
 };
 
@@ -61,9 +63,9 @@ struct ArrivalSummary {
 Vec3 excitation_point(const Model& model, const ExcitationModel& excitation);
 
 /// Picks the first motion of |u| and the group arrival of u_z at every probe,
-/// with the model's first excitation as the source and its ground material's
-/// speeds. kFailedPrecondition when the model has no excitation or its time
-/// function never moves (nothing to measure from); kInvalidArgument, naming
+/// with the model's first excitation as the source (its function shifted to
+/// its stage's start) and the ground material's speeds. kFailedPrecondition when the model has no
+/// excitation or its time function never moves (nothing to measure from); kInvalidArgument, naming
 /// the probe, when a probe's times and displacement rows differ in number. Pure.
 Result<ArrivalSummary> summarise_arrivals(const Model& model,
                                           std::span<const ProbeHistoryView> probes);

@@ -20,7 +20,7 @@ ExcitationHistory sample_excitation(const ExcitationModel& e, double end_time) {
   for (std::size_t i = 0; i < kExcitationSamples; ++i) {
     const double t = end_time * double(i) / double(kExcitationSamples - 1);
     h.time.push_back(t);
-    h.value.push_back(e.amplitude * e.time_function(t));
+    h.value.push_back(e.amplitude * e.value(t));
   }
   return h;
 }

@@ -82,6 +82,9 @@ TEST(ArrivalSummary, AngleBelowTheSurfaceIsMeasuredFromTheSource) {
   ASSERT_TRUE(summary.ok());
   EXPECT_NEAR(summary->probes[0].phi_degrees, 45.0, 1e-12);
   EXPECT_NEAR(summary->probes[0].distance, 10 * std::sqrt(2.0), 1e-12);
+  // 10 m down there is no Rayleigh wave to compare the group arrival with.
+  EXPECT_TRUE(summary->probes[0].group_arrival.has_value());
+  EXPECT_FALSE(summary->probes[0].group_arrival_error.has_value());
 }
 
 TEST(ArrivalSummary, PressurePatchSourceIsThePatchCentreOnItsFace) {

@@ -209,6 +209,7 @@ RunRecords make_records(const Lattice& lattice) {
     records.energy.elastic.push_back(2.0 + n);
     records.energy.damping.push_back(0.1 * n);
     records.energy.absorbed.push_back(0.01 * n);
+    records.energy.fracture.push_back(0.001 * n);
     records.energy.external_work.push_back(3.0 + 2.11 * n);
     records.energy.residual.push_back(1e-9 * n);
   }
@@ -381,6 +382,7 @@ TEST_F(ResultWriterTest, WrittenValuesReadBackEqualWithTheirShapesAndUnits) {
   EXPECT_EQ(read_doubles(file, "/energy/absorbed"), e.absorbed);
   EXPECT_EQ(read_doubles(file, "/energy/external_work"), e.external_work);
   EXPECT_EQ(read_doubles(file, "/energy/residual"), e.residual);
+  EXPECT_EQ(read_doubles(file, "/energy/fracture"), e.fracture);
   EXPECT_EQ(units(file, "/energy/time"), "s");
   EXPECT_EQ(units(file, "/energy/residual"), "J");
   EXPECT_TRUE(is_chunked_and_deflated(file, "/energy/kinetic"));

@@ -1269,7 +1269,9 @@ class Validator {
     r.cells = g.cell_count();
     r.nodes = g.node_count();
     r.bars = g.bar_count();
-    r.memory_estimate_bytes = estimate_state_bytes(g);
+    bool damage = false;
+    for (const MaterialModel& m : model_.materials) damage |= m.damage.has_value();
+    r.memory_estimate_bytes = estimate_state_bytes(g, damage);
     r.dt_limit = dt_limit;
     r.dt = model_.fixed_dt.value_or(model_.safety_factor * dt_limit);
     r.steps = static_cast<std::uint64_t>(std::ceil(model_.end_time / r.dt - 1e-9));

@@ -14,8 +14,13 @@ inline constexpr std::uint64_t kBytesPerCornerSlot = 8 + 8 + 3 + 3 * 4 + 9 * 8 +
 /// Per centre slot: as a corner, with 11 stiffnesses (3 centre bars, 8 diagonals).
 inline constexpr std::uint64_t kBytesPerCentreSlot = 8 + 8 + 3 + 11 * 4 + 9 * 8 + 7 * 8;
 
-inline std::uint64_t estimate_state_bytes(const LatticeGrid& g) {
-  return g.corner_slots() * kBytesPerCornerSlot + g.centre_slots() * kBytesPerCentreSlot;
+/// With damage, per bar slot: eps_p, eps_r, kappa and the tension ratio (4 floats).
+inline constexpr std::uint64_t kDamageBytesPerBarSlot = 4 * 4;
+
+inline std::uint64_t estimate_state_bytes(const LatticeGrid& g, bool damage = false) {
+  const std::uint64_t bar_slots = g.corner_slots() * 3 + g.centre_slots() * 11;
+  return g.corner_slots() * kBytesPerCornerSlot + g.centre_slots() * kBytesPerCentreSlot +
+         (damage ? bar_slots * kDamageBytesPerBarSlot : 0);
 }
 
 }  // namespace ldem

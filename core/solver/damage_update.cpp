@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -18,65 +19,51 @@ double bar_length(const Lattice& lattice, int family) {
   return std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
 }
 
-// One family: new kappa and tension ratio per bar, the dissipated energy, and
-// the bars that broke, per thread in row order.
+// One row of a family: new kappa and tension ratio per bar, the bars that
+// broke appended to `found`; returns the energy dissipated (J).
 template <bool kNL>
-double update_family(const Lattice& lat, int family, State& state,
-                     std::vector<std::vector<BarBreak>>& breaks_by_thread) {
+double update_row(const Lattice& lat, int family, long r, State& state, std::uint8_t* fresh,
+                  std::vector<BarBreak>& found) {
   const LatticeGrid& g = lat.grid;
   const NodeState& from = family_starts_at_corner(family) ? state.corners : state.centres;
   const NodeState& to = family_ends_at_corner(family) ? state.corners : state.centres;
   const Vec3 x = lat.bar_vector(family);
   const double l0 = bar_length(lat, family);
-  // D = k L0^2 dissipated_ratio(kappa), k = reference * ratio.
-  const double energy_scale = lat.reference_stiffness[family] * l0 * l0;
-  const long rows = family_row_count(g, family);
-  std::vector<double> sums(rows, 0.0);
-#pragma omp parallel
-  {
-    std::vector<std::uint8_t> fresh(g.row_stride);
-    std::vector<BarBreak>& found = breaks_by_thread[omp_get_thread_num()];
-#pragma omp for schedule(static)
-    for (long r = 0; r < rows; ++r) {
-      const FamilyRow row = family_row(g, family, r);
-      const std::size_t s0 = row.start, e0 = row.end, n = row.count;
-      const float* k_bar = lat.stiffness[family].data() + s0;
-      const float* peak = lat.peak_strain[family].data() + s0;
-      const float* rupture = lat.rupture_strain[family].data() + s0;
-      float* kappa = state.damage.max_strain[family].data() + s0;
-      float* ratio = state.damage.tension_ratio[family].data() + s0;
-      double sum = 0.0;
-      unsigned broke = 0;
+  const FamilyRow row = family_row(g, family, r);
+  const std::size_t s0 = row.start, e0 = row.end, n = row.count;
+  const float* k_bar = lat.stiffness[family].data() + s0;
+  const float* peak = lat.peak_strain[family].data() + s0;
+  const float* rupture = lat.rupture_strain[family].data() + s0;
+  float* kappa = state.damage.max_strain[family].data() + s0;
+  float* ratio = state.damage.tension_ratio[family].data() + s0;
+  double sum = 0.0;
+  unsigned broke = 0;
 #pragma omp simd reduction(+ : sum, broke)
-      for (std::size_t i = 0; i < n; ++i) {
-        const double e = elongation<kNL>(x.x, x.y, x.z, l0, to.u[0][e0 + i] - from.u[0][s0 + i],
-                                         to.u[1][e0 + i] - from.u[1][s0 + i],
-                                         to.u[2][e0 + i] - from.u[2][s0 + i]);
-        const double before = kappa[i];
-        const float reached = static_cast<float>(std::max(before, e / l0));
-        const double after = reached;
-        const double ep = peak[i], er = rupture[i];
-        kappa[i] = reached;
-        ratio[i] = static_cast<float>(secant_ratio(after, ep, er));
-        sum += double(k_bar[i]) *
-               (dissipated_ratio(after, ep, er) - dissipated_ratio(before, ep, er));
-        const bool now_broken = before < er && after >= er;
-        fresh[i] = now_broken;
-        broke += now_broken;
-      }
-      sums[r] = sum * energy_scale;
-      if (broke == 0) continue;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (fresh[i]) {
-          found.push_back({static_cast<std::uint8_t>(family),
-                           static_cast<std::uint32_t>(s0 + i), state.step});
-        }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = elongation<kNL>(x.x, x.y, x.z, l0, to.u[0][e0 + i] - from.u[0][s0 + i],
+                                     to.u[1][e0 + i] - from.u[1][s0 + i],
+                                     to.u[2][e0 + i] - from.u[2][s0 + i]);
+    const double before = kappa[i];
+    const float reached = static_cast<float>(std::max(before, e / l0));
+    const double after = reached;
+    const double ep = peak[i], er = rupture[i];
+    kappa[i] = reached;
+    ratio[i] = static_cast<float>(secant_ratio(after, ep, er));
+    sum += double(k_bar[i]) * (dissipated_ratio(after, ep, er) - dissipated_ratio(before, ep, er));
+    const bool now_broken = before < er && after >= er;
+    fresh[i] = now_broken;
+    broke += now_broken;
+  }
+  if (broke > 0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (fresh[i]) {
+        found.push_back(
+            {static_cast<std::uint8_t>(family), static_cast<std::uint32_t>(s0 + i), state.step});
       }
     }
   }
-  double total = 0.0;
-  for (double s : sums) total += s;
-  return total;
+  // D = k L0^2 dissipated_ratio(kappa), k = reference * ratio.
+  return sum * lat.reference_stiffness[family] * l0 * l0;
 }
 
 }  // namespace
@@ -92,18 +79,37 @@ void initialise_damage(const Lattice& lattice, BarDamageState& damage) {
 
 double update_damage(const Lattice& lattice, State& state, Geometry geometry) {
   if (!state.damage.enabled()) return 0.0;
-  // With a static schedule each thread takes one ascending block of rows, so
-  // appending the threads' lists in thread order keeps the row order.
-  std::vector<std::vector<BarBreak>> breaks_by_thread(omp_get_max_threads());
-  double dissipated = 0.0;
-  for (int f = 0; f < kBarFamilyCount; ++f) {
-    dissipated += geometry == Geometry::Nonlinear
-                      ? update_family<true>(lattice, f, state, breaks_by_thread)
-                      : update_family<false>(lattice, f, state, breaks_by_thread);
-    for (std::vector<BarBreak>& found : breaks_by_thread) {
-      state.damage.breaks.insert(state.damage.breaks.end(), found.begin(), found.end());
-      found.clear();
+  const LatticeGrid& g = lattice.grid;
+  // Energy per (family, row), summed in that order afterwards; breaks per
+  // (family, thread): with a static schedule each thread takes one ascending
+  // block of rows, so appending in family, then thread order keeps the row
+  // order. So the bits are the same for any thread count. One parallel region
+  // for all families: one barrier per step.
+  const int threads = omp_get_max_threads();
+  std::array<std::vector<double>, kBarFamilyCount> sums;
+  for (int f = 0; f < kBarFamilyCount; ++f) sums[f].assign(family_row_count(g, f), 0.0);
+  std::vector<std::vector<BarBreak>> found(std::size_t(kBarFamilyCount) * threads);
+  const bool nonlinear = geometry == Geometry::Nonlinear;
+#pragma omp parallel
+  {
+    std::vector<std::uint8_t> fresh(g.row_stride);
+    const int t = omp_get_thread_num();
+    for (int f = 0; f < kBarFamilyCount; ++f) {
+      const long rows = family_row_count(g, f);
+      std::vector<BarBreak>& mine = found[std::size_t(f) * threads + t];
+#pragma omp for schedule(static) nowait
+      for (long r = 0; r < rows; ++r) {
+        sums[f][r] = nonlinear ? update_row<true>(lattice, f, r, state, fresh.data(), mine)
+                               : update_row<false>(lattice, f, r, state, fresh.data(), mine);
+      }
     }
+  }
+  double dissipated = 0.0;
+  for (const std::vector<double>& family_sums : sums) {
+    for (double s : family_sums) dissipated += s;
+  }
+  for (const std::vector<BarBreak>& list : found) {
+    state.damage.breaks.insert(state.damage.breaks.end(), list.begin(), list.end());
   }
   return dissipated;
 }

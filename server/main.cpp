@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   block_stop_signals();
   CLI::App app{"ldemd: the Lattice Discrete Element Method job daemon (gRPC)"};
   app.set_version_flag("--version", LDEM_VERSION);
+  // A flag given twice: the last one counts, as in most Unix tools.
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   std::string config_file;
   bool print_config = false;
   ldem::v1::DaemonConfig flags;

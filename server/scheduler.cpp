@@ -193,7 +193,8 @@ bool Scheduler::start_next() {
 
   auto worker =
       scenario
-          ? WorkerProcess::spawn(worker_binary_, start, config_.worker_memory_limit_bytes())
+          ? WorkerProcess::spawn(worker_binary_, start, config_.worker_memory_limit_bytes(),
+                                 paths_.worker_log(id))
           : Result<std::unique_ptr<WorkerProcess>>(Status(StatusCode::kDataLoss,
                                                           "the job's scenario is missing from the "
                                                           "database",
@@ -343,7 +344,8 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
       if (exit.signal == SIGKILL) {
         message += " (SIGKILL comes from an operator or the kernel's out-of-memory killer)";
       }
-      if (memory_limit > 0 && exit.signal != 0) {
+      if (!exit.stderr_tail.empty()) message += ": " + exit.stderr_tail;
+      if (memory_limit > 0) {
         message += "; its memory limit was " + std::to_string(memory_limit) +
                    " bytes (worker_memory_limit_bytes)";
       }
@@ -358,6 +360,7 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
     return;
   }
   const v1::Job& job = finished.value();
+  remove_quietly(paths_.worker_log(job_id));
   if (is_terminal(job.state())) {
     remove_checkpoint(paths_, job_id);
     metrics_.job_finished(job.state(), seconds_between(job.start_time(), job.end_time()));

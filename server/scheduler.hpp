@@ -31,6 +31,10 @@ struct JobPaths {
   std::filesystem::path checkpoint(const std::string& job_id) const {
     return checkpoints / (job_id + ".ckpt");
   }
+  /// The running worker's stderr (its tail goes into a crash's failure reason).
+  std::filesystem::path worker_log(const std::string& job_id) const {
+    return checkpoints / (job_id + ".worker.log");
+  }
 };
 
 class Scheduler {

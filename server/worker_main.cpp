@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "worker_main.hpp"
 
+#include <omp.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <new>
@@ -57,6 +59,9 @@ class SocketObserver final : public RunObserver {
 
 v1::WorkerOutcome run_job(const v1::WorkerStart& start, int fd, std::stop_source& stop) {
   v1::WorkerOutcome outcome;
+  // Before validate(), which runs parallel loops too: under a memory limit
+  // every OpenMP thread's stack counts.
+  if (start.threads() > 0) omp_set_num_threads(int(start.threads()));
   Result<Model> model = validate(start.scenario());
   if (!model.ok()) {
     outcome.set_state(v1::Job::FAILED);
@@ -128,11 +133,15 @@ int worker_main(int fd) {
     *last.mutable_outcome() = run_job(start, fd, stop);
   } catch (const std::bad_alloc&) {
     // Under the daemon's RLIMIT_AS an allocation that does not fit throws.
+    rlimit limit{};
+    ::getrlimit(RLIMIT_AS, &limit);
+    const std::string limit_text = limit.rlim_cur == RLIM_INFINITY
+                                       ? "this machine's memory"
+                                       : std::to_string(limit.rlim_cur) + " bytes";
     last.mutable_outcome()->set_state(v1::Job::FAILED);
-    *last.mutable_outcome()->mutable_failure() =
-        make_failure("OUT_OF_MEMORY",
-                     "out of memory: the run needs more memory than the worker's limit allows "
-                     "(`ldemctl validate` prints the estimate)");
+    *last.mutable_outcome()->mutable_failure() = make_failure(
+        "OUT_OF_MEMORY", "out of memory: the run needs more than the worker's limit of " +
+                             limit_text + " (`ldemctl validate` prints the estimate)");
   }
   return write_message(fd, last) ? 0 : 1;
 }

@@ -10,11 +10,33 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+
 #include <cerrno>
+#include <fstream>
+#include <vector>
 
 extern char** environ;
 
 namespace ldem::server {
+
+namespace {
+
+// The last non-empty lines of a file, at most about 1 KiB.
+std::string read_tail(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line, tail;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) {
+    if (!line.empty()) lines.push_back(line);
+  }
+  for (auto it = lines.rbegin(); it != lines.rend() && tail.size() < 1024; ++it) {
+    tail = *it + (tail.empty() ? "" : "; ") + tail;
+  }
+  return tail;
+}
+
+}  // namespace
 
 std::string WorkerExit::describe() const {
   if (signal != 0) {
@@ -23,9 +45,9 @@ std::string WorkerExit::describe() const {
   return "exited with code " + std::to_string(exit_code);
 }
 
-Result<std::unique_ptr<WorkerProcess>> WorkerProcess::spawn(const std::filesystem::path& binary,
-                                                            const v1::WorkerStart& start,
-                                                            std::uint64_t memory_limit_bytes) {
+Result<std::unique_ptr<WorkerProcess>> WorkerProcess::spawn(
+    const std::filesystem::path& binary, const v1::WorkerStart& start,
+    std::uint64_t memory_limit_bytes, const std::filesystem::path& stderr_path) {
   auto error = [](const std::string& what) {
     return Status(StatusCode::kInternal, "cannot start a worker: " + what + ": " + strerror(errno),
                   "WORKER_START_FAILED");
@@ -37,6 +59,10 @@ Result<std::unique_ptr<WorkerProcess>> WorkerProcess::spawn(const std::filesyste
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, child_fd, 3);  // dup2 clears close-on-exec
+  // What a dying worker says (libgomp, the C++ runtime) goes into its
+  // failure reason.
+  posix_spawn_file_actions_addopen(&actions, 2, stderr_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0640);
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);
   // Its own process group, so that a Ctrl-C meant for the daemon does not
@@ -62,7 +88,7 @@ Result<std::unique_ptr<WorkerProcess>> WorkerProcess::spawn(const std::filesyste
     ::close(parent_fd);
     return error(program);
   }
-  std::unique_ptr<WorkerProcess> worker(new WorkerProcess(pid, parent_fd));
+  std::unique_ptr<WorkerProcess> worker(new WorkerProcess(pid, parent_fd, stderr_path));
   // The limit is set before the worker gets its start message, so before it
   // allocates anything for the model.
   if (memory_limit_bytes > 0) {
@@ -119,6 +145,7 @@ WorkerExit WorkerProcess::wait() {
   WorkerExit exit;
   if (r == pid_ && WIFSIGNALED(status)) exit.signal = WTERMSIG(status);
   if (r == pid_ && WIFEXITED(status)) exit.exit_code = WEXITSTATUS(status);
+  exit.stderr_tail = read_tail(stderr_path_);
   return exit;
 }
 

@@ -23,16 +23,18 @@ struct WorkerExit {
   int exit_code = -1;            // when it exited
   int signal = 0;                // when a signal ended it
   std::string describe() const;  // "exited with code 1", "killed by signal 9 (Killed)"
+  std::string stderr_tail;       // the last lines the worker wrote to stderr
 };
 
 class WorkerProcess {
  public:
   /// Starts `binary worker --fd 3` in its own process group with a socket on
-  /// fd 3, limits its address space to `memory_limit_bytes` (0: no limit)
-  /// and sends `start`.
+  /// fd 3 and its stderr in `stderr_path`, limits its address space to
+  /// `memory_limit_bytes` (0: no limit) and sends `start`.
   static Result<std::unique_ptr<WorkerProcess>> spawn(const std::filesystem::path& binary,
                                                       const v1::WorkerStart& start,
-                                                      std::uint64_t memory_limit_bytes);
+                                                      std::uint64_t memory_limit_bytes,
+                                                      const std::filesystem::path& stderr_path);
   ~WorkerProcess();
   WorkerProcess(const WorkerProcess&) = delete;
   WorkerProcess& operator=(const WorkerProcess&) = delete;
@@ -50,10 +52,12 @@ class WorkerProcess {
   WorkerExit wait();
 
  private:
-  WorkerProcess(pid_t pid, int fd) : pid_(pid), fd_(fd), reader_(fd) {}
+  WorkerProcess(pid_t pid, int fd, std::filesystem::path stderr_path)
+      : pid_(pid), fd_(fd), reader_(fd), stderr_path_(std::move(stderr_path)) {}
   pid_t pid_;
   int fd_;
   MessageReader reader_;
+  std::filesystem::path stderr_path_;
   std::mutex mutex_;  // reaped_: no signal may reach a pid the system reused
   bool reaped_ = false;
 };

@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: Apache-2.0
+// Bearer-token auth and TLS: missing and wrong tokens are UNAUTHENTICATED,
+// another owner's job is NOT_FOUND for every call, each owner lists only its
+// own jobs; without TLS and tokens the daemon binds loopback only.
+#include "daemon_harness.hpp"
+
+namespace ldem::testing {
+namespace {
+
+constexpr const char* kAlice = "alice-token-6f1c2d";
+constexpr const char* kBob = "bob-token-93ab07";
+
+class Auth : public ::testing::Test {
+ protected:
+  Auth() {
+    tokens_ = dir_.path() / "tokens";
+    std::ofstream(tokens_) << "# token owner\n"
+                           << kAlice << " alice\n"
+                           << kBob << " bob  # second\n";
+  }
+  TempDir dir_;
+  fs::path tokens_;
+};
+
+TEST_F(Auth, MissingMalformedAndUnknownTokensAreUnauthenticated) {
+  Daemon daemon({"--tokens-file", tokens_.string()});
+  auto stub = daemon.stub();
+  v1::ListJobsResponse response;
+  {
+    auto ctx = context();
+    const grpc::Status s = stub->ListJobs(ctx.get(), v1::ListJobsRequest{}, &response);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::UNAUTHENTICATED);
+    EXPECT_NE(s.error_message().find("authorization"), std::string::npos) << s.error_message();
+  }
+  {
+    auto ctx = context();
+    ctx->AddMetadata("authorization", std::string("Basic ") + kAlice);
+    const grpc::Status s = stub->ListJobs(ctx.get(), v1::ListJobsRequest{}, &response);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::UNAUTHENTICATED);
+    EXPECT_NE(s.error_message().find("Bearer"), std::string::npos) << s.error_message();
+  }
+  {
+    auto ctx = context("not-a-token");
+    const grpc::Status s = stub->ListJobs(ctx.get(), v1::ListJobsRequest{}, &response);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::UNAUTHENTICATED);
+    EXPECT_NE(s.error_message().find("unknown token"), std::string::npos) << s.error_message();
+  }
+  {
+    v1::SubmitJobRequest request;
+    *request.mutable_scenario() = small_scenario();
+    v1::Job job;
+    auto ctx = context("");
+    EXPECT_EQ(stub->SubmitJob(ctx.get(), request, &job).error_code(),
+              grpc::StatusCode::UNAUTHENTICATED);
+    EXPECT_EQ(watch(*stub, "x").status.error_code(), grpc::StatusCode::UNAUTHENTICATED);
+    EXPECT_EQ(fetch(*stub, "x").status.error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  }
+  EXPECT_EQ(daemon.log_text().find("loopback only"), std::string::npos);
+}
+
+TEST_F(Auth, AnotherOwnersJobIsNotFoundForEveryCallAndListsShowOnlyOwnJobs) {
+  Daemon daemon({"--tokens-file", tokens_.string()});
+  auto stub = daemon.stub();
+  const v1::Job job = submit(*stub, small_scenario(), kAlice);
+  EXPECT_EQ(job.owner(), "alice");
+  {
+    v1::GetJobRequest r;
+    r.set_job_id(job.job_id());
+    v1::Job got;
+    ASSERT_TRUE(stub->GetJob(context(kAlice).get(), r, &got).ok());
+    auto ctx = context(kBob);
+    const grpc::Status s = stub->GetJob(ctx.get(), r, &got);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND);
+    EXPECT_EQ(s.error_message(), "no job " + job.job_id());  // the same as for no job at all
+  }
+  EXPECT_EQ(watch(*stub, job.job_id(), 0, kBob).status.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_TRUE(watch(*stub, job.job_id(), 0, kAlice).status.ok());
+  EXPECT_EQ(fetch(*stub, job.job_id(), 0, kBob).status.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_TRUE(fetch(*stub, job.job_id(), 0, kAlice).status.ok());
+  {
+    v1::CancelJobRequest r;
+    r.set_job_id(job.job_id());
+    v1::Job after;
+    EXPECT_EQ(stub->CancelJob(context(kBob).get(), r, &after).error_code(),
+              grpc::StatusCode::NOT_FOUND);
+    v1::DeleteJobRequest d;
+    d.set_job_id(job.job_id());
+    v1::DeleteJobResponse deleted;
+    EXPECT_EQ(stub->DeleteJob(context(kBob).get(), d, &deleted).error_code(),
+              grpc::StatusCode::NOT_FOUND);
+  }
+  const v1::Job bobs = submit(*stub, small_scenario(), kBob);
+  v1::ListJobsResponse alice_list, bob_list;
+  ASSERT_TRUE(stub->ListJobs(context(kAlice).get(), v1::ListJobsRequest{}, &alice_list).ok());
+  ASSERT_TRUE(stub->ListJobs(context(kBob).get(), v1::ListJobsRequest{}, &bob_list).ok());
+  ASSERT_EQ(alice_list.jobs_size(), 1);
+  EXPECT_EQ(alice_list.jobs(0).job_id(), job.job_id());
+  ASSERT_EQ(bob_list.jobs_size(), 1);
+  EXPECT_EQ(bob_list.jobs(0).job_id(), bobs.job_id());
+  // A request id is per owner: bob reusing alice's id gets his own job.
+  v1::SubmitJobRequest request;
+  *request.mutable_scenario() = small_scenario();
+  request.set_request_id("shared-id");
+  v1::Job a, b;
+  ASSERT_TRUE(stub->SubmitJob(context(kAlice).get(), request, &a).ok());
+  ASSERT_TRUE(stub->SubmitJob(context(kBob).get(), request, &b).ok());
+  EXPECT_NE(a.job_id(), b.job_id());
+}
+
+TEST_F(Auth, WithoutTlsOrTokensTheDaemonListensOnLoopbackOnlyAndSaysSo) {
+  Daemon daemon({"--listen", "0.0.0.0:0"});
+  const std::string log = daemon.log_text();
+  EXPECT_NE(log.find("listening on loopback only"), std::string::npos) << log;
+  EXPECT_NE(log.find("listening on 127.0.0.1:"), std::string::npos) << log;
+}
+
+TEST_F(Auth, ABadTokensFileStopsTheDaemonWithTheLine) {
+  const fs::path bad = dir_.path() / "bad-tokens";
+  std::ofstream(bad) << "just-one-word\n";
+  const fs::path data = dir_.path() / "data";
+  const int code = shell(std::string(LDEMD_PATH) + " --data-dir " + data.string() +
+                         " --listen 127.0.0.1:0 --tokens-file " + bad.string() + " 2> " +
+                         (dir_.path() / "err").string());
+  EXPECT_EQ(code, 1);
+  std::ifstream in(dir_.path() / "err");
+  const std::string err((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(err.find(bad.string() + ":1"), std::string::npos) << err;
+}
+
+TEST_F(Auth, TlsWithTokensServesClientsThatTrustTheCertificate) {
+  const fs::path cert = dir_.path() / "cert.pem", key = dir_.path() / "key.pem";
+  ASSERT_EQ(shell("openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
+                  "-addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout " +
+                  key.string() + " -out " + cert.string() + " 2> /dev/null"),
+            0);
+  Daemon daemon(
+      {"--tls-cert", cert.string(), "--tls-key", key.string(), "--tokens-file", tokens_.string()});
+  std::ifstream in(cert);
+  grpc::SslCredentialsOptions options;
+  options.pem_root_certs.assign(std::istreambuf_iterator<char>(in), {});
+  grpc::ChannelArguments args;
+  args.SetSslTargetNameOverride("localhost");
+  auto channel = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(daemon.port()),
+                                           grpc::SslCredentials(options), args);
+  auto stub = v1::JobService::NewStub(channel);
+  v1::ListJobsResponse response;
+  const grpc::Status ok = stub->ListJobs(context(kAlice).get(), v1::ListJobsRequest{}, &response);
+  EXPECT_TRUE(ok.ok()) << ok.error_message();
+  // A plaintext client cannot talk to it.
+  auto plain = daemon.stub();
+  auto ctx = context(kAlice, 5s);
+  EXPECT_EQ(plain->ListJobs(ctx.get(), v1::ListJobsRequest{}, &response).error_code(),
+            grpc::StatusCode::UNAVAILABLE);
+}
+
+}  // namespace
+}  // namespace ldem::testing

@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: Apache-2.0
+// A worker that dies (SIGKILL), runs out of its memory limit, or cannot
+// write its result fails only its own job, with the reason; the daemon and
+// the other jobs carry on.
+#include "daemon_harness.hpp"
+
+namespace ldem::testing {
+namespace {
+
+// The worker processes the daemon spawned (`ldemd worker --fd 3`).
+std::vector<pid_t> workers_of(pid_t daemon) {
+  std::vector<pid_t> out;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state;
+    pid_t parent = 0;
+    rest >> state >> parent;
+    if (parent == daemon && state != 'Z') out.push_back(pid_t(std::stol(name)));
+  }
+  return out;
+}
+
+TEST(WorkerFailure, AWorkerKilledWithSigkillFailsOnlyItsJobWithTheReason) {
+  Daemon daemon({"--concurrency", "2"});
+  auto stub = daemon.stub();
+  const v1::Job victim = submit(*stub, long_scenario(20));
+  wait_for_step(*stub, victim.job_id(), 5);
+  const auto workers = workers_of(daemon.pid());
+  ASSERT_EQ(workers.size(), 1u);
+  const v1::Job other = submit(*stub, long_scenario(1));
+  wait_for_state(*stub, other.job_id(), v1::Job::RUNNING);
+  ASSERT_EQ(kill(workers[0], SIGKILL), 0);
+
+  const v1::Job failed = wait_for_state(*stub, victim.job_id(), v1::Job::FAILED, 10s);
+  EXPECT_EQ(failed.failure().reason(), "WORKER_CRASHED");
+  EXPECT_NE(failed.failure().message().find("killed by signal 9"), std::string::npos)
+      << failed.failure().message();
+  const Watched w = watch(*stub, victim.job_id());
+  ASSERT_TRUE(w.events.back().has_outcome());
+  EXPECT_EQ(w.events.back().outcome().failure().reason(), "WORKER_CRASHED");
+  // The other job and new ones carry on.
+  wait_for_state(*stub, other.job_id(), v1::Job::SUCCEEDED);
+  const v1::Job after = submit(*stub, small_scenario());
+  wait_for_state(*stub, after.job_id(), v1::Job::SUCCEEDED);
+  EXPECT_FALSE(fs::exists(daemon.data_dir() / "results" / (victim.job_id() + ".h5")));
+}
+
+TEST(WorkerFailure, AScenarioThatExhaustsTheWorkersMemoryLimitFailsWithOutOfMemory) {
+  if (kUnderTsan) GTEST_SKIP() << "ThreadSanitizer's shadow memory does not fit an RLIMIT_AS";
+  // The worker's own address space (libraries, thread stacks) first, measured
+  // on a running worker of a tiny model; the limit then leaves 16 MiB more,
+  // and the big model needs about 70 MiB (glibc gives back its spare arena
+  // reservations under a limit, so the margin must be wide).
+  std::uint64_t baseline = 0;
+  {
+    Daemon probe;
+    auto stub = probe.stub();
+    const v1::Job job = submit(*stub, long_scenario(3));
+    wait_for_step(*stub, job.job_id(), 5);
+    for (pid_t w : workers_of(probe.pid())) {
+      std::ifstream status("/proc/" + std::to_string(w) + "/status");
+      std::string key;
+      std::uint64_t kib = 0;
+      while (status >> key) {
+        if (key == "VmSize:" && status >> kib) baseline = kib * 1024;
+      }
+    }
+  }
+  ASSERT_GT(baseline, 0u);
+  const std::uint64_t limit = baseline + (16u << 20);
+  Daemon daemon({"--worker-memory-limit", std::to_string(limit)});
+  auto stub = daemon.stub();
+  v1::Scenario big = small_scenario();
+  big.mutable_domain()->set_cells_x(56);
+  big.mutable_domain()->set_cells_y(56);
+  big.mutable_domain()->set_cells_z(56);
+  big.mutable_outputs()->clear_lines();
+  big.mutable_outputs()->clear_probes();
+  const v1::Job job = submit(*stub, big);
+  EXPECT_GT(job.memory_estimate_bytes(), 64u << 20);
+  const v1::Job failed = wait_for_state(*stub, job.job_id(), v1::Job::FAILED, 60s);
+  EXPECT_TRUE(failed.failure().reason() == "OUT_OF_MEMORY" ||
+              failed.failure().reason() == "WORKER_CRASHED")
+      << failed.failure().reason();
+  EXPECT_NE(failed.failure().message().find("memory"), std::string::npos)
+      << failed.failure().message();
+  const v1::Job small = submit(*stub, small_scenario());
+  wait_for_state(*stub, small.job_id(), v1::Job::SUCCEEDED);
+}
+
+TEST(WorkerFailure, AResultThatCannotBeWrittenFailsTheJobWithAnIoErrorAndTheDaemonStaysHealthy) {
+  Daemon daemon;
+  auto stub = daemon.stub();
+  // The results directory replaced by a plain file: the worker cannot create
+  // its result (as with a full or failing disk).
+  const fs::path results = daemon.data_dir() / "results";
+  fs::remove_all(results);
+  std::ofstream(results) << "not a directory";
+  const v1::Job job = submit(*stub, small_scenario());
+  const v1::Job failed = wait_for_state(*stub, job.job_id(), v1::Job::FAILED);
+  EXPECT_EQ(failed.failure().reason(), "IO_ERROR");
+  EXPECT_NE(failed.failure().message().find("results"), std::string::npos)
+      << failed.failure().message();
+  fs::remove(results);
+  fs::create_directory(results);
+  const v1::Job next = submit(*stub, small_scenario());
+  wait_for_state(*stub, next.job_id(), v1::Job::SUCCEEDED);
+}
+
+}  // namespace
+}  // namespace ldem::testing

@@ -50,6 +50,7 @@ add_subdirectory(proto)
 add_subdirectory(core)
 add_subdirectory(client)
 add_subdirectory(server)
+add_subdirectory(python)
 add_subdirectory(bench)
 
 if(LDEM_BUILD_TESTS)

@@ -8,22 +8,85 @@
 #include <new>
 
 #include "commands/commands.hpp"
+#include "commands/info.hpp"
 #include "exit_codes.hpp"
+
+namespace {
+
+/// Flags that every command accepts, before or after its name (fallthrough).
+void add_global_options(CLI::App& app, ldem::cli::GlobalOptions& global) {
+  app.add_flag("-q,--quiet", global.quiet, "Print only errors and the data asked for");
+  // The type name lists the choices (help, completion); the check need not repeat them.
+  const auto formats = CLI::IsMember({"table", "json"}).description("");
+  app.add_option("-o,--output", global.format,
+                 "Output: table (for people) or json (for scripts); `run` and `fetch` take -o "
+                 "FILE instead, so give them --format")
+      ->check(formats)
+      ->type_name("table|json")
+      ->group("Output");
+  app.add_option("--format", global.format, "The same as -o table|json")
+      ->check(formats)
+      ->type_name("table|json")
+      ->group("Output");
+
+  ldem::cli::ConnectionFlags& c = global.connection;
+  const char* server = "Server (flags, else LDEM_SERVER / LDEM_TOKEN, else ~/.config/ldem/config)";
+  app.add_option("--server", c.server, "ldemd address host:port (default 127.0.0.1:50551)")
+      ->group(server);
+  app.add_option("--token-file", c.token_file, "Read the bearer token from FILE")
+      ->type_name("FILE")
+      ->group(server);
+  app.add_option("--token", c.token,
+                 "Bearer token (other users can see it in `ps`: prefer --token-file or "
+                 "LDEM_TOKEN)")
+      ->group(server);
+  app.add_flag_function(
+         "--tls,!--no-tls", [&c](std::int64_t count) { c.tls = count > 0; },
+         "Use TLS (the system's CA roots unless --ca-cert); --no-tls overrides the config file")
+      ->group(server);
+  app.add_option("--ca-cert", c.ca_cert,
+                 "PEM file of the CA that signed the server (implies --tls)")
+      ->type_name("FILE")
+      ->group(server);
+  app.add_option("--tls-server-name", c.tls_server_name,
+                 "Name to check the server's certificate against (default: the host)")
+      ->group(server);
+  app.add_option("--timeout", c.timeout,
+                 "Deadline of each request, e.g. 30s, 500ms, 2m (default 30s); streams "
+                 "(watch, fetch) wait for their connection this long")
+      ->group(server);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace ldem::cli;
   CLI::App app{"ldemctl: run and inspect Lattice Discrete Element Method simulations"};
-  app.footer(kExitCodeHelp);
+  app.footer(std::string("Examples:\n"
+                         "  ldemctl validate examples/sim1.textproto\n"
+                         "  ldemctl submit examples/sim1.textproto --watch --fetch results/\n"
+                         "  ldemctl list --state RUNNING\n"
+                         "  ldemctl run examples/sim1.textproto -o results/sim1.h5\n\n") +
+             kExitCodeHelp);
   app.require_subcommand(1);
+  app.fallthrough();
   app.set_version_flag("--version", LDEM_VERSION);
   GlobalOptions global;
-  app.add_flag("-q,--quiet", global.quiet, "Print only errors and requested data");
-  app.add_option("--format", global.format, "Output: table (for people) or json (for scripts)")
-      ->check(CLI::IsMember({"table", "json"}));
+  add_global_options(app, global);
   int exit_code = kExitOk;
-  add_run_command(app, global, exit_code);
+  add_submit_command(app, global, exit_code);
+  add_watch_command(app, global, exit_code);
+  add_list_command(app, global, exit_code);
+  add_get_command(app, global, exit_code);
+  add_cancel_command(app, global, exit_code);
+  add_delete_command(app, global, exit_code);
+  add_fetch_command(app, global, exit_code);
   add_validate_command(app, global, exit_code);
+  add_run_command(app, global, exit_code);
   add_compare_command(app, global, exit_code);
+  add_info_command(app, global, exit_code);
+  add_config_command(app, global, exit_code);
+  add_completion_command(app, global, exit_code);
   spdlog::set_level(spdlog::level::warn);
   try {
     app.parse(argc, argv);

@@ -220,8 +220,8 @@ void add_compare_command(CLI::App& app, const GlobalOptions& global, int& exit_c
                   "Half width of the window |x'| <= W that normalises the barrier's profile (m)")
       ->check(at_least_zero(false))
       ->capture_default_str();
-  cmd->add_option("--csv", options->csv, "Write the table as CSV to FILE");
-  cmd->add_option("--json", options->json, "Write the table as JSON to FILE");
+  cmd->add_option("--csv", options->csv, "Write the table as CSV to FILE")->type_name("FILE");
+  cmd->add_option("--json", options->json, "Write the table as JSON to FILE")->type_name("FILE");
 
   cmd->callback([options, lambda_option, &global, &exit_code] {
     const CompareOptions& o = *options;

@@ -33,7 +33,9 @@ void add_run_command(CLI::App& app, const GlobalOptions& global, int& exit_code)
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario in this process (no server)");
   cmd->footer("Example:\n  ldemctl run examples/sim1.textproto -o results/sim1.h5 --threads 2");
   cmd->add_option("scenario", options->scenario, "Scenario file (.textproto or .json)")->required();
-  cmd->add_option("-o,--output", options->output, "Result file to write (HDF5)")->required();
+  cmd->add_option("-o,--output", options->output, "Result file to write (HDF5)")
+      ->required()
+      ->type_name("FILE");
   cmd->add_option("--threads", options->threads, "OpenMP threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([options, &global, &exit_code] {

@@ -1,21 +1,32 @@
 // SPDX-License-Identifier: Apache-2.0
-// `ldemctl validate SCENARIO`: the validator's report without running.
+// `ldemctl validate SCENARIO [--remote]`: the validator's report without
+// running, here or on the server; the same output either way.
 #include <cstdio>
 
 #include "commands/commands.hpp"
 #include "commands/scenario_input.hpp"
 #include "exit_codes.hpp"
+#include "io/scenario_file.hpp"
 #include "model/report.hpp"
+#include "remote/remote_command.hpp"
 
 namespace ldem::cli {
 namespace {
 
 struct ValidateOptions {
   std::string scenario;
+  bool remote = false;
 };
 
-void print_json_report(const Model& m) {
-  const ModelReport& r = m.report;
+/// What `validate -o json` prints for a valid scenario, wherever it was checked.
+struct ReportFacts {
+  std::string name;
+  std::uint64_t cells = 0, nodes = 0, bars = 0, memory_estimate_bytes = 0, steps = 0;
+  double dt = 0, dt_limit = 0, lambda_min = 0, cells_per_wavelength = 0;
+  std::vector<std::string> warnings;
+};
+
+void print_json_report(const ReportFacts& r) {
   std::string warnings;
   for (std::size_t i = 0; i < r.warnings.size(); ++i) {
     warnings += (i ? ", " : "") + json_quote(r.warnings[i]);
@@ -24,11 +35,81 @@ void print_json_report(const Model& m) {
       "{\"ok\": true, \"name\": %s, \"cells\": %llu, \"nodes\": %llu, \"bars\": %llu, "
       "\"memory_estimate_bytes\": %llu, \"dt\": %.9g, \"dt_limit\": %.9g, \"steps\": %llu, "
       "\"lambda_min\": %.9g, \"cells_per_wavelength\": %.9g, \"warnings\": [%s]}\n",
-      json_quote(m.name).c_str(), static_cast<unsigned long long>(r.cells),
+      json_quote(r.name).c_str(), static_cast<unsigned long long>(r.cells),
       static_cast<unsigned long long>(r.nodes), static_cast<unsigned long long>(r.bars),
       static_cast<unsigned long long>(r.memory_estimate_bytes), r.dt, r.dt_limit,
       static_cast<unsigned long long>(r.steps), r.lambda_min, r.cells_per_wavelength,
       warnings.c_str());
+}
+
+ReportFacts facts_of(const Model& m) {
+  const ModelReport& r = m.report;
+  return {m.name,    r.cells, r.nodes,    r.bars,       r.memory_estimate_bytes,
+          r.steps,   r.dt,    r.dt_limit, r.lambda_min, r.cells_per_wavelength,
+          r.warnings};
+}
+
+ReportFacts facts_of(const std::string& name, const v1::ValidationReport& report) {
+  const v1::DerivedQuantities& d = report.derived();
+  return {name,
+          d.cells(),
+          d.nodes(),
+          d.bars(),
+          d.memory_estimate_bytes(),
+          d.steps(),
+          d.dt(),
+          d.dt_limit(),
+          d.lambda_min(),
+          d.cells_per_wavelength(),
+          {report.warnings().begin(), report.warnings().end()}};
+}
+
+void validate_here(const ValidateOptions& options, const GlobalOptions& global, int& exit_code) {
+  const auto model = load_and_validate(options.scenario, global, exit_code);
+  if (!model) return;
+  if (global.json()) {
+    print_json_report(facts_of(*model));
+  } else if (!global.quiet) {
+    std::printf("%s: valid\n%s", options.scenario.c_str(), format_report(*model).c_str());
+  }
+  exit_code = kExitOk;
+}
+
+void validate_on_server(const ValidateOptions& options, const GlobalOptions& global,
+                        int& exit_code) {
+  auto scenario = load_scenario(options.scenario);
+  if (!scenario.ok()) {
+    print_status(scenario.status(), global);
+    exit_code = exit_code_for(scenario.status());
+    return;
+  }
+  auto connection = connect(global, exit_code);
+  if (!connection) return;
+  auto context = connection->unary_context();
+  v1::ValidateScenarioRequest request;
+  *request.mutable_scenario() = scenario.value();
+  v1::ValidationReport report;
+  const grpc::Status status = connection->jobs().ValidateScenario(context.get(), request, &report);
+  if (!status.ok()) {
+    ::ldem::cli::report(connection->explain(status, *context, /*scenario_call=*/true), global,
+                        exit_code);
+    return;
+  }
+  if (!report.valid()) {
+    std::vector<FieldViolation> problems;
+    for (const v1::FieldViolation& v : report.problems())
+      problems.push_back({v.field(), v.reason()});
+    print_status(Status::invalid_argument(std::move(problems)), global);
+    exit_code = kExitInvalidScenario;
+    return;
+  }
+  if (global.json()) {
+    print_json_report(facts_of(scenario->name(), report));
+  } else if (!global.quiet) {
+    std::printf("%s: valid (checked by the server at %s)\n%s", options.scenario.c_str(),
+                connection->settings().server.c_str(), report.summary().c_str());
+  }
+  exit_code = kExitOk;
 }
 
 }  // namespace
@@ -38,18 +119,21 @@ void add_validate_command(CLI::App& app, const GlobalOptions& global, int& exit_
   CLI::App* cmd = app.add_subcommand(
       "validate", "Check a scenario file and print what it derives, without running it");
   cmd->footer(
-      "Example:\n  ldemctl validate examples/sim1.textproto\n  ldemctl --format json validate "
-      "examples/sim1.textproto");
+      "Prints the derived quantities (nodes, bars, memory, dt and its limit, wave speeds,\n"
+      "lambda_min) and warnings, or every problem with its field path (exit 3).\n\n"
+      "Examples:\n"
+      "  ldemctl validate examples/sim1.textproto\n"
+      "  ldemctl validate examples/sim1.textproto -o json\n"
+      "  ldemctl validate examples/sim1.textproto --remote     # the server's limits apply");
   cmd->add_option("scenario", options->scenario, "Scenario file (.textproto or .json)")->required();
+  cmd->add_flag("--remote", options->remote,
+                "Ask the server's validator (its version, its limits) instead of this one");
   cmd->callback([options, &global, &exit_code] {
-    const auto model = load_and_validate(options->scenario, global, exit_code);
-    if (!model) return;
-    if (global.format == "json") {
-      print_json_report(*model);
-    } else if (!global.quiet) {
-      std::printf("%s: valid\n%s", options->scenario.c_str(), format_report(*model).c_str());
+    if (options->remote) {
+      validate_on_server(*options, global, exit_code);
+    } else {
+      validate_here(*options, global, exit_code);
     }
-    exit_code = kExitOk;
   });
 }
 

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -11,29 +12,39 @@
 namespace ldem::cli {
 namespace {
 
-std::string timestamp() {
-  const std::time_t now = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return buf;
-}
-
-double wall_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+// Plain lines (a log, a pipe) come at most this often, in seconds.
+constexpr double kPlainInterval = 2.0;
 
 }  // namespace
 
-ProgressDisplay::ProgressDisplay(std::FILE* out, bool quiet)
-    : out_(out), quiet_(quiet), terminal_(isatty(fileno(out)) != 0) {}
+double wall_clock_now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
 
-void ProgressDisplay::on_progress(const Progress& p) {
+std::string utc_timestamp(double wall_time) {
+  const std::time_t seconds = static_cast<std::time_t>(wall_time);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return buf;
+}
+
+ProgressDisplay::ProgressDisplay(std::FILE* out, bool quiet)
+    : ProgressDisplay(out, quiet, isatty(fileno(out)) != 0) {}
+
+ProgressDisplay::ProgressDisplay(std::FILE* out, bool quiet, bool terminal)
+    : out_(out), quiet_(quiet), terminal_(terminal) {}
+
+void ProgressDisplay::on_progress(const Progress& p) { show(p, wall_clock_now()); }
+
+void ProgressDisplay::show(const Progress& p, double wall_time) {
   if (quiet_) return;
   const double relative =
       std::abs(energy_.residual) / std::max(std::abs(energy_.external_work), 1e-300);
   if (terminal_) {
     constexpr int kWidth = 28;
-    const int filled = int(p.fraction * kWidth);
+    const int filled = std::clamp(int(p.fraction * kWidth), 0, kWidth);
     std::string bar(filled, '#');
     bar.resize(kWidth, '.');
     std::fprintf(out_,
@@ -43,13 +54,12 @@ void ProgressDisplay::on_progress(const Progress& p) {
                  p.eta_seconds, energy_.kinetic, energy_.elastic, relative);
     line_open_ = true;
   } else {
-    const double now = wall_now();
-    if (now - last_plain_time_ < 2.0 && p.step != p.total_steps) return;
-    last_plain_time_ = now;
+    if (wall_time - last_plain_time_ < kPlainInterval && p.step != p.total_steps) return;
+    last_plain_time_ = wall_time;
     std::fprintf(out_,
                  "%s step %llu/%llu t=%.6g s (%.1f%%) %.3g bar updates/s ETA %.1f s "
                  "kinetic=%.4g J elastic=%.4g J work=%.4g J residual=%.2e\n",
-                 timestamp().c_str(), static_cast<unsigned long long>(p.step),
+                 utc_timestamp(wall_time).c_str(), static_cast<unsigned long long>(p.step),
                  static_cast<unsigned long long>(p.total_steps), p.time, 100 * p.fraction,
                  p.bar_updates_per_second, p.eta_seconds, energy_.kinetic, energy_.elastic,
                  energy_.external_work, relative);
@@ -60,8 +70,18 @@ void ProgressDisplay::on_progress(const Progress& p) {
 void ProgressDisplay::on_energy(const EnergySample& sample) { energy_ = sample; }
 
 void ProgressDisplay::on_warning(std::string_view warning) {
+  note("warning: " + std::string(warning), wall_clock_now());
+}
+
+void ProgressDisplay::note(const std::string& line, double wall_time) {
+  if (quiet_) return;
   finish();
-  std::fprintf(out_, "warning: %.*s\n", int(warning.size()), warning.data());
+  if (terminal_) {
+    std::fprintf(out_, "%s\n", line.c_str());
+  } else {
+    std::fprintf(out_, "%s %s\n", utc_timestamp(wall_time).c_str(), line.c_str());
+  }
+  std::fflush(out_);
 }
 
 void ProgressDisplay::finish() {

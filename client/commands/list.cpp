@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: Apache-2.0
+// `ldemctl list`: the caller's jobs, newest first, every page.
+#include <cstdio>
+
+#include "exit_codes.hpp"
+#include "remote/job_format.hpp"
+#include "remote/remote_command.hpp"
+
+namespace ldem::cli {
+namespace {
+
+struct ListOptions {
+  std::string state;
+  std::vector<std::string> labels;
+  int limit = 0;
+  int page_size = 0;
+};
+
+}  // namespace
+
+void add_list_command(CLI::App& app, const GlobalOptions& global, int& exit_code) {
+  auto options = std::make_shared<ListOptions>();
+  CLI::App* cmd = app.add_subcommand("list", "List jobs, newest first");
+  cmd->alias("ls");
+  cmd->footer(
+      "Examples:\n"
+      "  ldemctl list\n"
+      "  ldemctl list --state running --label study=sim2\n"
+      "  ldemctl list -o json --limit 10");
+  cmd->add_option("--state", options->state,
+                  "Only jobs in this state: queued, running, succeeded, failed, cancelled")
+      ->type_name("queued|running|succeeded|failed|cancelled");
+  cmd->add_option("--label", options->labels,
+                  "Only jobs with this label (repeatable: all must match)")
+      ->type_name("KEY=VALUE");
+  cmd->add_option("--limit", options->limit, "At most this many jobs (default: all)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--page-size", options->page_size, "Jobs per request (default: the server's)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([options, &global, &exit_code] {
+    v1::ListJobsRequest request;
+    if (!options->state.empty()) {
+      v1::Job::State state;
+      if (!parse_state(options->state, state)) {
+        std::fprintf(stderr,
+                     "error: --state %s: expected queued, running, succeeded, failed or "
+                     "cancelled\n",
+                     options->state.c_str());
+        exit_code = kExitUsage;
+        return;
+      }
+      request.set_state(state);
+    }
+    if (!parse_labels(options->labels, *request.mutable_labels())) {
+      exit_code = kExitUsage;
+      return;
+    }
+    request.set_page_size(options->page_size);
+    auto connection = connect(global, exit_code);
+    if (!connection) return;
+    std::vector<v1::Job> jobs;
+    do {
+      auto context = connection->unary_context();
+      v1::ListJobsResponse page;
+      const grpc::Status status = connection->jobs().ListJobs(context.get(), request, &page);
+      if (!status.ok()) {
+        report(connection->explain(status, *context), global, exit_code);
+        return;
+      }
+      for (const v1::Job& job : page.jobs()) {
+        if (options->limit == 0 || int(jobs.size()) < options->limit) jobs.push_back(job);
+      }
+      request.set_page_token(page.next_page_token());
+    } while (!request.page_token().empty() &&
+             (options->limit == 0 || int(jobs.size()) < options->limit));
+    if (global.json()) {
+      std::string out = "{\"jobs\": [";
+      for (std::size_t i = 0; i < jobs.size(); ++i) out += (i ? ", " : "") + to_json_line(jobs[i]);
+      std::printf("%s]}\n", out.c_str());
+    } else if (jobs.empty()) {
+      if (!global.quiet) std::fprintf(stderr, "no jobs\n");
+    } else {
+      std::printf("%s", format_job_table(jobs).c_str());
+    }
+    exit_code = kExitOk;
+  });
+}
+
+}  // namespace ldem::cli

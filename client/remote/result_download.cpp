@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "remote/result_download.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <thread>
+
+#include "exit_codes.hpp"
+#include "remote/file_sha256.hpp"
+#include "render/progress_display.hpp"
+
+namespace ldem::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+RemoteError local_error(const std::string& code, std::string message) {
+  RemoteError e;
+  e.exit_code = kExitError;
+  e.code = code;
+  e.message = std::move(message);
+  return e;
+}
+
+RemoteError io_error(const fs::path& path, const char* what) {
+  return local_error("INTERNAL", path.string() + ": " + what + ": " + std::strerror(errno));
+}
+
+bool plain_file_name(const std::string& name) {
+  if (name.empty() || name.front() == '.' || name.size() > 200) return false;
+  return std::all_of(name.begin(), name.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '.' || c == '_' || c == '-';
+  });
+}
+
+/// Closes a file descriptor when it goes out of scope.
+class FileDescriptor {
+ public:
+  explicit FileDescriptor(int fd) : fd_(fd) {}
+  FileDescriptor(const FileDescriptor&) = delete;
+  FileDescriptor& operator=(const FileDescriptor&) = delete;
+  ~FileDescriptor() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  int get() const { return fd_; }
+  /// Closes now, reporting the error close() can report.
+  bool close() {
+    const int fd = fd_;
+    fd_ = -1;
+    return ::close(fd) == 0;
+  }
+
+ private:
+  int fd_;
+};
+
+bool write_all(int fd, const std::string& data, std::uint64_t offset) {
+  std::size_t written = 0;
+  while (written < data.size()) {
+    const ssize_t n =
+        ::pwrite(fd, data.data() + written, data.size() - written, off_t(offset + written));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    written += std::size_t(n);
+  }
+  return true;
+}
+
+bool fsync_directory(const fs::path& dir) {
+  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) return false;
+  const bool ok = ::fsync(fd) == 0;
+  ::close(fd);
+  return ok;
+}
+
+/// Streams bytes [offset, size) of the result into `fd`, resuming broken
+/// streams; `offset` is advanced past every byte written.
+std::optional<RemoteError> stream_into(Connection& connection, const v1::Job& job, int fd,
+                                       std::uint64_t& offset, std::uint64_t start,
+                                       TransferDisplay& display,
+                                       std::chrono::milliseconds retry_for) {
+  const std::uint64_t size = job.result().size_bytes();
+  // When the connection was lost; unset (min) while it is up.
+  Clock::time_point lost_since = Clock::time_point::min();
+  std::chrono::milliseconds delay{250};
+  while (offset < size) {
+    auto context = connection.stream_context();
+    v1::FetchResultRequest request;
+    request.set_job_id(job.job_id());
+    request.set_offset(offset);
+    auto reader = connection.jobs().FetchResult(context.get(), request);
+    v1::ResultChunk chunk;
+    while (reader->Read(&chunk)) {
+      lost_since = Clock::time_point::min();
+      if (chunk.offset() != offset || chunk.total_size() != size ||
+          chunk.sha256() != job.result().sha256()) {
+        context->TryCancel();
+        (void)reader->Finish();
+        return local_error("DATA_LOSS",
+                           "the server sent a chunk at offset " + std::to_string(chunk.offset()) +
+                               " of a " + std::to_string(chunk.total_size()) + "-byte file while " +
+                               std::to_string(offset) + " of the " + std::to_string(size) +
+                               "-byte result were expected");
+      }
+      if (!write_all(fd, chunk.data(), offset)) return io_error("result file", "cannot write");
+      offset += chunk.data().size();
+      display.update(offset, size, offset - start);
+    }
+    const grpc::Status status = reader->Finish();
+    if (status.ok() && offset >= size) break;
+    RemoteError why = connection.explain(status, *context);
+    if (status.ok()) {
+      why = local_error("DATA_LOSS", "the stream ended at byte " + std::to_string(offset) + " of " +
+                                         std::to_string(size));
+    } else if (status.error_code() != grpc::StatusCode::UNAVAILABLE) {
+      return why;
+    }
+    const auto now = Clock::now();
+    if (lost_since == Clock::time_point::min()) lost_since = now;
+    if (now - lost_since > retry_for) {
+      why.message +=
+          "\n  gave up; run the same fetch again to resume from byte " + std::to_string(offset);
+      return why;
+    }
+    std::this_thread::sleep_for(delay);
+    delay = std::min(delay * 2, std::chrono::milliseconds(5000));
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+fs::path result_path_for(const v1::Job& job, const std::string& given) {
+  const std::string name =
+      (plain_file_name(job.scenario_name()) ? job.scenario_name() : job.job_id()) + ".h5";
+  if (given.empty()) return name;
+  std::error_code ec;
+  if (given.back() == '/' || fs::is_directory(given, ec)) return fs::path(given) / name;
+  return given;
+}
+
+DownloadResult download_result(Connection& connection, const v1::Job& job, const fs::path& target,
+                               TransferDisplay& display, std::chrono::milliseconds retry_for) {
+  DownloadResult result;
+  const double started = wall_clock_now();
+  const std::uint64_t size = job.result().size_bytes();
+  const fs::path partial = target.string() + ".partial";
+  std::error_code ec;
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+  if (ec) {
+    result.error = local_error("INTERNAL", target.parent_path().string() +
+                                               ": cannot create the directory: " + ec.message());
+    return result;
+  }
+  Download d;
+  d.path = target;
+  d.replaced = fs::exists(target, ec);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    FileDescriptor fd(::open(partial.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644));
+    if (fd.get() < 0) {
+      result.error = io_error(partial, "cannot open");
+      return result;
+    }
+    // Resume from the bytes a broken fetch left, unless there are too many.
+    const std::uint64_t have = fs::file_size(partial, ec);
+    std::uint64_t offset = (ec || have > size) ? 0 : have;
+    if (::ftruncate(fd.get(), off_t(offset)) != 0) {
+      result.error = io_error(partial, "cannot truncate");
+      return result;
+    }
+    d.resumed_from = offset;
+    if (auto error =
+            stream_into(connection, job, fd.get(), offset, d.resumed_from, display, retry_for)) {
+      display.finish();
+      result.error = *error;
+      return result;  // the .partial stays, for the next fetch to resume
+    }
+    if (::fsync(fd.get()) != 0 || !fd.close()) {
+      result.error = io_error(partial, "cannot write");
+      return result;
+    }
+    display.finish();
+    auto sha = file_sha256(partial);
+    if (!sha.ok()) {
+      result.error = local_error("INTERNAL", sha.status().message());
+      return result;
+    }
+    if (sha.value() != job.result().sha256()) {
+      fs::remove(partial, ec);
+      if (d.resumed_from > 0) continue;  // the old .partial was of another file: start afresh
+      result.error = local_error("DATA_LOSS", "the downloaded file's SHA-256 is " + sha.value() +
+                                                  ", the server's " + job.result().sha256() +
+                                                  "; nothing was written to " + target.string());
+      return result;
+    }
+    if (::rename(partial.c_str(), target.c_str()) != 0) {
+      result.error = io_error(target, "cannot rename the .partial file into place");
+      return result;
+    }
+    if (!fsync_directory(target.parent_path())) {
+      result.error = io_error(target.parent_path(), "cannot sync the directory");
+      return result;
+    }
+    d.size_bytes = size;
+    d.sha256 = sha.value();
+    d.wall_seconds = wall_clock_now() - started;
+    result.download = d;
+    return result;
+  }
+  result.error = local_error(
+      "DATA_LOSS", "the download of " + target.string() + " failed its SHA-256 check twice");
+  return result;
+}
+
+}  // namespace ldem::cli

@@ -37,7 +37,7 @@ using ldem::Model;
 struct Case {
   std::string lattice;  // sim1, sim1x10, size-N
   std::uint32_t nx, ny, nz;
-  std::string variant;  // elastic-nonlinear, elastic-linear, e2e-stable-dt, e2e-paper-dt
+  std::string variant;  // elastic-nonlinear, elastic-linear, damage, e2e-stable-dt, e2e-paper-dt
   int threads;
   int steps;
 };
@@ -49,11 +49,13 @@ double peak_rss_bytes() {
 }
 
 // Simulation 1's faces on a box of the given cells (L = 0.5 m, dense sand).
-Model sim1_like(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz, bool linear) {
+// With `damage`, the ground has Section 4's damage law and G_f field (SPEC 3).
+Model sim1_like(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz, bool linear, bool damage) {
   Model m;
   m.name = "bench";
   m.domain = {{0, 0, 0}, nx, ny, nz, 0.5};
   m.materials.push_back({"ground", 0.33e9, 0.25, 1750, 0.0});
+  if (damage) m.materials[0].damage = ldem::DamageModel{50, 0.8, 6.73, {0.5, 0.5, 0.5}, 1};
   m.cell_material.assign(std::size_t(nx) * ny * nz, 0);
   using ldem::BoundaryKind;
   m.faces = {BoundaryKind::Symmetry, BoundaryKind::Absorbing, BoundaryKind::Symmetry,
@@ -72,7 +74,7 @@ Model sim1_like(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz, bool linea
 
 // Times the step loop: median seconds per step over repetitions.
 void run_kernel_case(const Case& c) {
-  Model m = sim1_like(c.nx, c.ny, c.nz, c.variant == "elastic-linear");
+  Model m = sim1_like(c.nx, c.ny, c.nz, c.variant == "elastic-linear", c.variant == "damage");
   auto sim = ldem::Simulation::create(m, {c.threads});
   if (!sim.ok()) {
     std::fprintf(stderr, "%s\n", sim.status().to_string().c_str());
@@ -191,9 +193,12 @@ int main(int argc, char** argv) {
   std::vector<int> thread_counts{1};
   if (procs > 1) thread_counts.push_back(2);
   if (quick) {
-    for (int t : thread_counts) cases.push_back({"tiny", 20, 4, 10, "elastic-nonlinear", t, 5});
+    for (int t : thread_counts) {
+      for (const char* v : {"elastic-nonlinear", "damage"})
+        cases.push_back({"tiny", 20, 4, 10, v, t, 5});
+    }
   } else {
-    for (const char* v : {"elastic-nonlinear", "elastic-linear"}) {
+    for (const char* v : {"elastic-nonlinear", "elastic-linear", "damage"}) {
       for (int t : thread_counts) {
         cases.push_back({"sim1", 240, 5, 48, v, t, 20});
         cases.push_back({"sim1x10", 240, 50, 48, v, t, 3});

@@ -8,3 +8,10 @@ target_compile_definitions(ldem_core PUBLIC LDEM_VERSION="${PROJECT_VERSION}" ${
 target_link_libraries(ldem_core
   PUBLIC ldem_proto OpenMP::OpenMP_CXX Eigen3::Eigen spdlog::spdlog
   PRIVATE ${HDF5_C_LIBRARIES} OpenSSL::Crypto)
+# The damage update and the damaged force sweep select between branches (law
+# branches that may divide by zero when not taken; the secant or the intact
+# stiffness); without trapping math GCC evaluates both and vectorises the loops
+# (with it, neither vectorises). No FP exception flag is ever read, and the
+# values stay IEEE: the bits are the same.
+set_source_files_properties(solver/damage_update.cpp solver/lattice_kernel.cpp
+                            PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

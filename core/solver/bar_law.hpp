@@ -6,17 +6,18 @@
 // Requires 0 < eps_p <= eps_r.
 #pragma once
 
-#include <algorithm>
-
 namespace ldem {
 
 /// E_secant / E_intact in tension after reaching kappa (the paper's damage
 /// index): 1 up to eps_p, eps_p (eps_r - kappa) / (kappa (eps_r - eps_p))
 /// while softening, 0 once broken.
+/// (Every branch and comparison is evaluated and one result selected: with no
+/// control flow, the loops over bars vectorise. A branch not taken may divide
+/// by zero.)
 inline double secant_ratio(double kappa, double eps_p, double eps_r) {
-  if (kappa <= eps_p) return 1.0;
-  if (kappa >= eps_r) return 0.0;
-  return eps_p * (eps_r - kappa) / (kappa * (eps_r - eps_p));
+  const double softening = eps_p * (eps_r - kappa) / (kappa * (eps_r - eps_p));
+  const bool elastic = kappa <= eps_p, broken = kappa >= eps_r;
+  return elastic ? 1.0 : (broken ? 0.0 : softening);
 }
 
 /// Axial force per unit of k L0 (k = E A / L0, so the force is k L0 times
@@ -25,15 +26,26 @@ inline double bar_stress_ratio(double eps, double kappa, double eps_p, double ep
   return eps <= 0 ? eps : secant_ratio(kappa, eps_p, eps_r) * eps;
 }
 
+/// dD/dkappa on the softening branch (per unit of k L0^2): eps_p eps_r / (2 (eps_r - eps_p)).
+inline double softening_dissipation_slope(double eps_p, double eps_r) {
+  return 0.5 * eps_p * eps_r / (eps_r - eps_p);
+}
+
+/// dissipated_ratio() below with its slope already computed (the damage
+/// update evaluates it twice a bar with one division).
+inline double dissipated_ratio(double kappa, double eps_p, double eps_r, double slope) {
+  const double softening = slope * (kappa - eps_p);
+  const bool elastic = kappa <= eps_p, broken = kappa >= eps_r;
+  return broken ? 0.5 * eps_p * eps_r : (elastic ? 0.0 : softening);
+}
+
 /// Energy dissipated per unit of k L0^2 once kappa has been reached: the work
 /// along the envelope minus the elastic energy left on the secant,
 /// eps_p eps_r (kappa - eps_p) / (2 (eps_r - eps_p)) while softening, and
 /// eps_p eps_r / 2 once broken, so a broken bar has dissipated exactly
 /// k L0^2 eps_p eps_r / 2 = G_f A* (Eq. 7 and 12).
 inline double dissipated_ratio(double kappa, double eps_p, double eps_r) {
-  if (kappa >= eps_r) return 0.5 * eps_p * eps_r;
-  if (kappa <= eps_p) return 0.0;
-  return 0.5 * eps_p * eps_r * (kappa - eps_p) / (eps_r - eps_p);
+  return dissipated_ratio(kappa, eps_p, eps_r, softening_dissipation_slope(eps_p, eps_r));
 }
 
 }  // namespace ldem

@@ -22,7 +22,7 @@ double bar_length(const Lattice& lattice, int family) {
 // One row of a family: new kappa and tension ratio per bar, the bars that
 // broke appended to `found`; returns the energy dissipated (J).
 template <bool kNL>
-double update_row(const Lattice& lat, int family, long r, State& state, std::uint8_t* fresh,
+double update_row(const Lattice& lat, int family, long r, State& state, float* fresh,
                   std::vector<BarBreak>& found) {
   const LatticeGrid& g = lat.grid;
   const NodeState& from = family_starts_at_corner(family) ? state.corners : state.centres;
@@ -31,35 +31,41 @@ double update_row(const Lattice& lat, int family, long r, State& state, std::uin
   const double l0 = bar_length(lat, family);
   const FamilyRow row = family_row(g, family, r);
   const std::size_t s0 = row.start, e0 = row.end, n = row.count;
-  const float* k_bar = lat.stiffness[family].data() + s0;
-  const float* peak = lat.peak_strain[family].data() + s0;
-  const float* rupture = lat.rupture_strain[family].data() + s0;
-  float* kappa = state.damage.max_strain[family].data() + s0;
-  float* ratio = state.damage.tension_ratio[family].data() + s0;
+  // Restrict: the loop writes only kappa, ratio and fresh, which alias
+  // nothing it reads, so it vectorises without runtime alias checks.
+  const float* __restrict k_bar = lat.stiffness[family].data() + s0;
+  const float* __restrict peak = lat.peak_strain[family].data() + s0;
+  const float* __restrict rupture = lat.rupture_strain[family].data() + s0;
+  float* __restrict kappa = state.damage.max_strain[family].data() + s0;
+  float* __restrict ratio = state.damage.tension_ratio[family].data() + s0;
+  float* __restrict fresh_row = fresh;
+  const double* __restrict ax = from.u[0].data() + s0;
+  const double* __restrict ay = from.u[1].data() + s0;
+  const double* __restrict az = from.u[2].data() + s0;
+  const double* __restrict bx = to.u[0].data() + e0;
+  const double* __restrict by = to.u[1].data() + e0;
+  const double* __restrict bz = to.u[2].data() + e0;
   double sum = 0.0;
-  unsigned broke = 0;
-#pragma omp simd reduction(+ : sum, broke)
+#pragma omp simd reduction(+ : sum)
   for (std::size_t i = 0; i < n; ++i) {
-    const double e = elongation<kNL>(x.x, x.y, x.z, l0, to.u[0][e0 + i] - from.u[0][s0 + i],
-                                     to.u[1][e0 + i] - from.u[1][s0 + i],
-                                     to.u[2][e0 + i] - from.u[2][s0 + i]);
+    const double strain =
+        bar_strain<kNL>(x.x, x.y, x.z, l0, bx[i] - ax[i], by[i] - ay[i], bz[i] - az[i]);
     const double before = kappa[i];
-    const float reached = static_cast<float>(std::max(before, e / l0));
+    const float reached = static_cast<float>(std::max(before, strain));
     const double after = reached;
     const double ep = peak[i], er = rupture[i];
     kappa[i] = reached;
     ratio[i] = static_cast<float>(secant_ratio(after, ep, er));
-    sum += double(k_bar[i]) * (dissipated_ratio(after, ep, er) - dissipated_ratio(before, ep, er));
-    const bool now_broken = before < er && after >= er;
-    fresh[i] = now_broken;
-    broke += now_broken;
+    const double slope = softening_dissipation_slope(ep, er);
+    sum += double(k_bar[i]) *
+           (dissipated_ratio(after, ep, er, slope) - dissipated_ratio(before, ep, er, slope));
+    // 1 where the bar broke in this step (a float, so that the loop vectorises).
+    fresh_row[i] = (before < er) & (after >= er) ? 1.0f : 0.0f;
   }
-  if (broke > 0) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (fresh[i]) {
-        found.push_back(
-            {static_cast<std::uint8_t>(family), static_cast<std::uint32_t>(s0 + i), state.step});
-      }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fresh[i] != 0) {
+      found.push_back(
+          {static_cast<std::uint8_t>(family), static_cast<std::uint32_t>(s0 + i), state.step});
     }
   }
   // D = k L0^2 dissipated_ratio(kappa), k = reference * ratio.
@@ -92,7 +98,7 @@ double update_damage(const Lattice& lattice, State& state, Geometry geometry) {
   const bool nonlinear = geometry == Geometry::Nonlinear;
 #pragma omp parallel
   {
-    std::vector<std::uint8_t> fresh(g.row_stride);
+    std::vector<float> fresh(g.row_stride);
     const int t = omp_get_thread_num();
     for (int f = 0; f < kBarFamilyCount; ++f) {
       const long rows = family_row_count(g, f);
@@ -121,9 +127,9 @@ double dissipated_energy(const Lattice& lattice, const BarDamageState& damage) {
     const double l0 = bar_length(lattice, f);
     double sum = 0.0;
     for (std::size_t s = 0; s < lattice.stiffness[f].size(); ++s) {
-      sum += double(lattice.stiffness[f][s]) *
-             dissipated_ratio(damage.max_strain[f][s], lattice.peak_strain[f][s],
-                              lattice.rupture_strain[f][s]);
+      sum += double(lattice.stiffness[f][s]) * dissipated_ratio(damage.max_strain[f][s],
+                                                                lattice.peak_strain[f][s],
+                                                                lattice.rupture_strain[f][s]);
     }
     total += sum * lattice.reference_stiffness[f] * l0 * l0;
   }

@@ -95,7 +95,8 @@ class RowAccess {
     return {lat_.stiffness[family].data() + o, tension_ratio(family, o)};
   }
   Bars centre_bars(int family, long j, long k) const {
-    if (j < 0 || k < 0 || j >= long(g_.ny) || k >= long(g_.nz)) return {zero_floats(), zero_floats()};
+    if (j < 0 || k < 0 || j >= long(g_.ny) || k >= long(g_.nz))
+      return {zero_floats(), zero_floats()};
     const std::size_t o = g_.centre_row(j, k) * g_.row_stride;
     return {lat_.stiffness[family].data() + o, tension_ratio(family, o)};
   }
@@ -133,17 +134,16 @@ Ends ends(Bars bars, long offset, Row b, double k_reference) {
 template <bool kNL, bool kDmg, int SX, int SY, int SZ>
 inline void add_end(const Ends& e, std::size_t i, double h, double l0, double ax, double ay,
                     double az, double& fx, double& fy, double& fz) {
-  add_bar_end<kNL, kDmg, SX, SY, SZ>(e.k_reference * static_cast<double>(e.k[i]),
-                                     kDmg ? static_cast<double>(e.w[i]) : 1.0, h, l0,
-                                     1.0 / (l0 * l0), ax, ay, az, e.b.x[i], e.b.y[i], e.b.z[i], fx,
-                                     fy, fz);
+  add_bar_end<kNL, kDmg, SX, SY, SZ>(
+      e.k_reference * static_cast<double>(e.k[i]), kDmg ? static_cast<double>(e.w[i]) : 1.0, h, l0,
+      1.0 / (l0 * l0), ax, ay, az, e.b.x[i], e.b.y[i], e.b.z[i], fx, fy, fz);
 }
 
 // Forces on the nx + 1 corner nodes of row (j, k), into f[0..nx], in one
 // fused pass: the 14 bar ends of each node accumulate in registers.
 template <bool kNL, bool kDmg>
-void gather_corner_row(const Lattice& lat, const RowAccess& rows, long j, long k, double* fx,
-                       double* fy, double* fz) {
+void gather_corner_row(const Lattice& lat, const RowAccess& rows, long j, long k,
+                       double* __restrict fx, double* __restrict fy, double* __restrict fz) {
   const std::size_t n = lat.grid.nx + 1;
   const double h = 0.5 * lat.cell_size, l = lat.cell_size, ld = std::sqrt(3.0) * h;
   const auto& ref = lat.reference_stiffness;
@@ -193,8 +193,8 @@ void gather_corner_row(const Lattice& lat, const RowAccess& rows, long j, long k
 
 // Forces on the nx centre nodes of row (j, k), into f[0..nx-1].
 template <bool kNL, bool kDmg>
-void gather_centre_row(const Lattice& lat, const RowAccess& rows, long j, long k, double* fx,
-                       double* fy, double* fz) {
+void gather_centre_row(const Lattice& lat, const RowAccess& rows, long j, long k,
+                       double* __restrict fx, double* __restrict fy, double* __restrict fz) {
   const std::size_t n = lat.grid.nx;
   const double h = 0.5 * lat.cell_size, l = lat.cell_size, ld = std::sqrt(3.0) * h;
   const auto& ref = lat.reference_stiffness;

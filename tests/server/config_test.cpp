@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: Apache-2.0
+// The daemon's configuration file, its defaults and checks, and the JSON
+// log lines.
+#include <gtest/gtest.h>
+#include <spdlog/details/log_msg.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "config.hpp"
+#include "logging.hpp"
+
+namespace ldem::server {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path write_temp(const std::string& name, const std::string& text) {
+  const fs::path path = fs::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(Config, AFileOverridesDefaultsAndFlagsOverrideTheFile) {
+  const fs::path path = write_temp("ldemd-config-test.textproto",
+                                   "# comment\nconcurrency: 3\nlimits { max_nodes: 1000 }\n"
+                                   "log_format: \"json\"\n");
+  auto loaded = load_config(path);
+  ASSERT_TRUE(loaded.ok()) << loaded.status().to_string();
+  v1::DaemonConfig config = loaded.value();
+  v1::DaemonConfig flags;
+  flags.set_concurrency(5);
+  apply_overrides(config, flags);
+  apply_defaults(config);
+  EXPECT_EQ(config.concurrency(), 5u);
+  EXPECT_EQ(config.limits().max_nodes(), 1000u);
+  EXPECT_EQ(config.log_format(), "json");
+  // The documented defaults for what neither set.
+  EXPECT_EQ(config.listen_address(), "127.0.0.1:50551");
+  EXPECT_EQ(config.data_dir(), "./ldemd-data");
+  EXPECT_EQ(config.max_attempts(), 3u);
+  EXPECT_EQ(config.limits().max_queued_per_owner(), 1000u);
+  EXPECT_EQ(config.checkpoint_interval_seconds(), 60);
+  EXPECT_EQ(config.progress_interval_seconds(), 0.5);
+  EXPECT_EQ(config.log_level(), "info");
+  EXPECT_EQ(config.fetch_chunk_bytes(), 1u << 20);
+  EXPECT_TRUE(check_config(config).ok());
+  fs::remove(path);
+}
+
+TEST(Config, AnUnknownKeyIsAnErrorNamingTheFileLineAndColumn) {
+  const fs::path path = write_temp("ldemd-config-bad.textproto", "concurrency: 2\nthreads: 4\n");
+  auto loaded = load_config(path);
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_EQ(loaded.status().code(), StatusCode::kInvalidArgument);
+  ASSERT_EQ(loaded.status().violations().size(), 1u);
+  EXPECT_EQ(loaded.status().violations()[0].field, path.string() + ":2:8");
+  EXPECT_NE(loaded.status().violations()[0].reason.find("threads"), std::string::npos);
+  fs::remove(path);
+  EXPECT_EQ(load_config("/nonexistent/ldemd.textproto").status().code(), StatusCode::kNotFound);
+}
+
+TEST(Config, BadValuesAreNamedWithTheirKey) {
+  v1::DaemonConfig config;
+  config.set_log_level("loud");
+  config.set_log_format("xml");
+  config.set_listen_address("no-port");
+  config.mutable_tls()->set_cert_file("cert.pem");
+  apply_defaults(config);
+  const Status s = check_config(config);
+  ASSERT_FALSE(s.ok());
+  std::vector<std::string> fields;
+  for (const auto& v : s.violations()) fields.push_back(v.field);
+  EXPECT_EQ(fields, (std::vector<std::string>{"log_level", "log_format", "listen_address", "tls"}));
+}
+
+TEST(Config, OpenAccessMeansLoopbackOnly) {
+  v1::DaemonConfig config;
+  EXPECT_TRUE(is_open_access(config));
+  config.set_tokens_file("tokens");
+  EXPECT_FALSE(is_open_access(config));
+  EXPECT_EQ(loopback_address("0.0.0.0:7000"), "127.0.0.1:7000");
+  EXPECT_EQ(loopback_address("[::]:7000"), "127.0.0.1:7000");
+}
+
+TEST(JsonLog, MessagesAreEscapedSoThatEachLineIsOneValidJsonObject) {
+  EXPECT_EQ(json_escape("plain"), "plain");
+  EXPECT_EQ(json_escape("a \"quoted\" \\ path"), "a \\\"quoted\\\" \\\\ path");
+  EXPECT_EQ(json_escape("two\nlines\ttab\x01"), "two\\nlines\\ttab\\u0001");
+
+  JsonFormatter formatter;
+  const std::string payload = "job \"x\" failed:\n  domain.cell_size: bad";
+  spdlog::details::log_msg msg("ldemd", spdlog::level::warn, payload);
+  spdlog::memory_buf_t out;
+  formatter.format(msg, out);
+  const std::string line(out.data(), out.size());
+  ASSERT_FALSE(line.empty());
+  EXPECT_EQ(line.back(), '\n');
+  EXPECT_EQ(line.find('\n'), line.size() - 1);  // one line
+  EXPECT_NE(line.find("\"level\":\"warning\""), std::string::npos) << line;
+  EXPECT_NE(line.find("\"message\":\"job \\\"x\\\" failed:\\n  domain.cell_size: bad\""),
+            std::string::npos)
+      << line;
+  // And Python's json module reads it back to the same message.
+  const fs::path path = write_temp("ldemd-json-line.txt", line);
+  const std::string check =
+      "/usr/bin/python3 -c \"import json,sys; m = json.loads(open(sys.argv[1]).read())['message']; "
+      "sys.exit(0 if m == 'job \\\"x\\\" failed:\\n  domain.cell_size: bad' else 1)\" " +
+      path.string();
+  EXPECT_EQ(std::system(check.c_str()), 0);
+  fs::remove(path);
+}
+
+}  // namespace
+}  // namespace ldem::server

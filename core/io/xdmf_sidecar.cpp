@@ -25,6 +25,7 @@ struct GridFacts {
   double cell_size = 0;                     // m
   unsigned long long cells[3] = {0, 0, 0};  // nx, ny, nz
   std::vector<double> times;                // s, of the snapshots
+  unsigned long long bars = 0;              // rows of /damage; 0 without damage
 };
 
 std::string number(double v) {
@@ -61,6 +62,13 @@ Result<GridFacts> read_facts(hid_t file) {
     return times.status();
   }
   g.times = std::move(times).value();
+  if (hdf5::exists(file, "damage/midpoint")) {
+    std::vector<hsize_t> dims;
+    if (!hdf5::read_doubles(file, "damage/midpoint", &dims).ok() || dims.size() != 2) {
+      return Status(StatusCode::kDataLoss, "/damage/midpoint is not (bars, 3)");
+    }
+    g.bars = dims[0];
+  }
   return g;
 }
 
@@ -103,6 +111,32 @@ std::string snapshot_field(const GridFacts& g, const std::string& h5, const char
          "</DataItem>\n"
          "        </DataItem>\n"
          "      </Attribute>\n";
+}
+
+/// The damageable bars at the end of the run as points at their midpoints
+/// (docs/results.md, /damage): ParaView shows them with Point Gaussian.
+std::string damage_grid(const GridFacts& g, const std::string& h5) {
+  const std::string n = std::to_string(g.bars);
+  auto attribute = [&](const char* name, const char* type, int precision) {
+    return "      <Attribute Name=\"" + std::string(name) +
+           "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+           "        <DataItem Dimensions=\"" +
+           n + "\" NumberType=\"" + type + "\" Precision=\"" + std::to_string(precision) +
+           "\" Format=\"HDF\">" + h5 + ":/damage/" + name +
+           "</DataItem>\n"
+           "      </Attribute>\n";
+  };
+  return "    <Grid Name=\"bars\" GridType=\"Uniform\">\n"
+         "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" +
+         n +
+         "\" NodesPerElement=\"1\"/>\n"
+         "      <Geometry GeometryType=\"XYZ\">\n"
+         "        <DataItem Dimensions=\"" +
+         n + " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 +
+         ":/damage/midpoint</DataItem>\n"
+         "      </Geometry>\n" +
+         attribute("stiffness_ratio", "Float", 8) + attribute("broken", "UChar", 1) +
+         attribute("family", "UChar", 1) + attribute("break_time", "Float", 8) + "    </Grid>\n";
 }
 
 std::string grid_open(const std::string& name, const GridFacts& g, bool corner) {
@@ -150,6 +184,9 @@ std::string document(const GridFacts& g, const std::string& h5) {
     out += grid_open("corner_nodes", g, true) + material(g, h5) + "    </Grid>\n";
   } else {
     out += temporal(g, h5, true) + temporal(g, h5, false);
+  }
+  if (g.bars > 0) {
+    out += damage_grid(g, h5);
   }
   return out + "  </Domain>\n</Xdmf>\n";
 }

@@ -20,7 +20,9 @@ std::filesystem::path xdmf_sidecar_path(const std::filesystem::path& result_file
 /// two can be moved together. Two structured grids: the corner nodes
 /// (with the cells' material index as cell data) and the centre nodes, each a
 /// temporal collection of the snapshots' displacement and velocity; without
-/// snapshots, the corner grid with the material map alone.
+/// snapshots, the corner grid with the material map alone. A damage run adds
+/// `bars`, its damageable bars as points at their midpoints with the
+/// stiffness ratio, broken flag, family and break time of /damage.
 ///
 /// Errors name the file: those of reading the result file (kNotFound,
 /// kDataLoss), kUnavailable for the sidecar's own I/O.

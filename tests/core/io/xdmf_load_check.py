@@ -50,6 +50,24 @@ def blocks(output):
             for b in range(output.GetNumberOfBlocks())}
 
 
+def check_bars(grids, damage):
+    """The /damage rows as points at the bar midpoints."""
+    if damage is None:
+        if "bars" in grids:
+            fail("a bars block in a file without /damage")
+        return
+    bars = grids.get("bars")
+    if bars is None:
+        fail("no block bars for /damage")
+    points = vtk_to_numpy(bars.GetPoints().GetData())
+    if not np.array_equal(points, damage["midpoint"]):
+        fail("bar points differ from /damage/midpoint")
+    for name in ("stiffness_ratio", "broken", "family", "break_time"):
+        got = array(bars.GetPointData(), name, "bars")
+        if not np.array_equal(got, damage[name], equal_nan=(name == "break_time")):
+            fail(f"bars {name} differs from /damage/{name}")
+
+
 def main(xmf, h5):
     with h5py.File(h5, "r") as f:
         lattice = f["lattice"]
@@ -60,6 +78,8 @@ def main(xmf, h5):
         times = f["snapshots/time"][:]
         snapshots = {k: f["snapshots/" + k][:] for k in (
             "corner_displacement", "corner_velocity", "centre_displacement", "centre_velocity")}
+        damage = {k: f["damage/" + k][:] for k in (
+            "midpoint", "stiffness_ratio", "broken", "family", "break_time")} if "damage" in f else None
 
     reader = vtkXdmfReader()
     reader.SetFileName(xmf)
@@ -75,6 +95,7 @@ def main(xmf, h5):
         check_grid("corner_nodes", grid, origin, (h, h, h), (nx + 1, ny + 1, nz + 1))
         if not np.array_equal(array(grid.GetCellData(), "material", "corner_nodes"), material):
             fail("material differs from /lattice/cell_material")
+        check_bars(blocks(reader.GetOutputDataObject(0)), damage)
         print("ok: lattice without snapshots")
         return
     if steps is None or not np.array_equal(np.array(steps), times):
@@ -94,6 +115,7 @@ def main(xmf, h5):
         if not np.array_equal(array(grids["corner_nodes"].GetCellData(), "material", "corner"),
                               material):
             fail("material differs from /lattice/cell_material")
+        check_bars(grids, damage)
     print(f"ok: {len(times)} snapshots, corner and centre grids equal the HDF5 datasets")
 
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The XDMF sidecar of a small run: written beside the result file, and loaded
 // headless by VTK's XDMF reader (tests/core/io/xdmf_load_check.py) its arrays
-// equal the HDF5 datasets. Skipped only when that reader is not installed.
+// (snapshots, material map, a damage run's bars) equal the HDF5 datasets.
+// Skipped only when that reader is not installed.
 #include "io/xdmf_sidecar.hpp"
 
 #include <gtest/gtest.h>
@@ -31,9 +32,10 @@ fs::path temp_dir(const std::string& name) {
   return dir;
 }
 
-/// Runs tests/data/small_valid.textproto into `dir`/small.h5.
-fs::path run_small(const fs::path& dir, bool snapshots) {
-  auto scenario = load_scenario(std::string(LDEM_TEST_DATA_DIR) + "/small_valid.textproto");
+/// Runs tests/data/<scenario>.textproto into `dir`/small.h5.
+fs::path run_small(const fs::path& dir, bool snapshots, const char* scenario_name = "small_valid") {
+  auto scenario =
+      load_scenario(std::string(LDEM_TEST_DATA_DIR) + "/" + scenario_name + ".textproto");
   EXPECT_TRUE(scenario.ok()) << scenario.status().to_string();
   auto model = validate(scenario.value());
   EXPECT_TRUE(model.ok()) << model.status().to_string();
@@ -97,6 +99,18 @@ TEST(XdmfSidecar, WithoutSnapshotsTheLatticeAndMaterialMapStillLoad) {
   const fs::path dir = temp_dir("static");
   const fs::path h5 = run_small(dir, false);
   EXPECT_EQ(slurp(dir / "small.xmf").find("Temporal"), std::string::npos);
+  const int rc = load_check(dir / "small.xmf", h5);
+  fs::remove_all(dir);
+  if (rc == kSkipped) {
+    GTEST_SKIP() << "VTK's XDMF reader is not installed (python3-paraview)";
+  }
+  EXPECT_EQ(rc, 0);
+}
+
+TEST(XdmfSidecar, DamageRunAddsItsBarsAsPointsWithTheirDamage) {
+  const fs::path dir = temp_dir("damage");
+  const fs::path h5 = run_small(dir, true, "small_damage");
+  EXPECT_NE(slurp(dir / "small.xmf").find("small.h5:/damage/stiffness_ratio"), std::string::npos);
   const int rc = load_check(dir / "small.xmf", h5);
   fs::remove_all(dir);
   if (rc == kSkipped) {

@@ -50,7 +50,12 @@ void print_status(const Status& status, const GlobalOptions& global) {
     return;
   }
   std::fprintf(stderr, "error: %s\n", status.message().c_str());
-  for (const FieldViolation& v : status.violations()) {
+  // A lone problem the message already states (a parse error) is not repeated.
+  const auto& violations = status.violations();
+  if (violations.size() == 1 && status.message().find(violations[0].reason) != std::string::npos) {
+    return;
+  }
+  for (const FieldViolation& v : violations) {
     std::fprintf(stderr, "  %s: %s\n", v.field.c_str(), v.reason.c_str());
   }
 }

@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <system_error>
 #include <utility>
@@ -66,6 +67,33 @@ Result<v1::Scenario> parse_text(std::string_view text, std::string_view source_n
   return scenario;
 }
 
+// Protobuf's JSON parser gives no position, only the text around the error
+// with a caret under it ("what\n<context>\n    ^"): finding that context in
+// the text gives the 1-based line and column; nullopt when it is not unique.
+std::optional<std::pair<std::size_t, std::size_t>> json_error_position(std::string_view text,
+                                                                       std::string_view what) {
+  const std::size_t first = what.find('\n');
+  const std::size_t caret_line = what.rfind('\n');
+  const std::size_t caret = what.find('^', caret_line);
+  if (first == std::string_view::npos || caret_line <= first || caret == std::string_view::npos) {
+    return std::nullopt;
+  }
+  const std::string_view context = what.substr(first + 1, caret_line - first - 1);
+  const std::size_t at = text.find(context);
+  if (context.empty() || at == std::string_view::npos ||
+      text.find(context, at + 1) != std::string_view::npos) {
+    return std::nullopt;
+  }
+  const std::size_t offset = at + (caret - caret_line - 1);
+  if (offset > text.size()) {
+    return std::nullopt;
+  }
+  const std::string_view before = text.substr(0, offset);
+  const std::size_t newline = before.rfind('\n');
+  const std::size_t line = 1 + std::count(before.begin(), before.end(), '\n');
+  return std::make_pair(line, newline == std::string_view::npos ? offset + 1 : offset - newline);
+}
+
 Result<v1::Scenario> parse_json(std::string_view text, std::string_view source_name) {
   v1::Scenario scenario;
   google::protobuf::util::JsonParseOptions options;
@@ -79,6 +107,17 @@ Result<v1::Scenario> parse_json(std::string_view text, std::string_view source_n
     }
     if (what.empty()) {
       what = "could not parse the scenario";
+    }
+    const auto position = json_error_position(text, what);
+    // The parser's context lines are of no use once the place is known or lost.
+    what = what.substr(0, what.find('\n'));
+    if (position) {
+      const std::string line = std::to_string(position->first);
+      const std::string column = std::to_string(position->second);
+      const std::string message =
+          std::string(source_name) + ": line " + line + ", column " + column + ": " + what;
+      return Status(StatusCode::kInvalidArgument, message, "SCENARIO_PARSE_ERROR",
+                    {{std::string(source_name) + ":" + line + ":" + column, std::move(what)}});
     }
     return parse_error({{std::string(source_name), std::move(what)}});
   }

@@ -22,7 +22,9 @@ enum class ScenarioFormat { TextProto, Json };
 /// one FieldViolation per error the parser reported, with field
 /// `<source_name>:<line>:<column>` and the parser's text as reason.
 /// JSON: kInvalidArgument whose message is `<source_name>: <parser's text>`,
-/// with one FieldViolation (field `<source_name>`).
+/// with one FieldViolation (field `<source_name>`); for a syntax error that
+/// can be placed, `<source_name>: line L, column C: <what>` with field
+/// `<source_name>:L:C` (1-based).
 /// Only syntax and schema are checked here; validate() checks the values.
 Result<v1::Scenario> parse_scenario(std::string_view text, ScenarioFormat format,
                                     std::string_view source_name);

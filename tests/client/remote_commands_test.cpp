@@ -277,6 +277,14 @@ TEST_F(RemoteCommands, InvalidScenarioExitsThreeListingEveryProblemWithItsField)
   EXPECT_EQ(syntax.exit_code, 3);
   EXPECT_TRUE(std::regex_search(syntax.err, std::regex("broken\\.textproto:3:[0-9]+: ")))
       << syntax.err;
+  // JSON too, from the parser's context.
+  const fs::path json = write(
+      "broken.json", "{\n  \"name\": \"x\",\n  \"domain\": {\n    \"cells_x\": ten\n  }\n}\n");
+  for (const std::string command : {"submit ", "validate ", "validate --remote "}) {
+    const Captured c = ldemctl(command + json.string());
+    EXPECT_EQ(c.exit_code, 3) << command;
+    EXPECT_NE(c.err.find("broken.json: line 4, column 16: "), std::string::npos) << c.err;
+  }
   EXPECT_EQ(ldemctl("submit " + (dir_ / "missing.textproto").string()).exit_code, 7);
 }
 

@@ -11,7 +11,7 @@ for run in sec4_damaged sec4_pulse_only sec4_undamaged; do
   "$ldemctl" run "examples/$run.textproto" -o "results/$run.h5" "$@"
 done
 python3 scripts/sec4-summary.py results/sec4_damaged.h5 results/sec4_pulse_only.h5 \
-  results/sec4_undamaged.h5
+  results/sec4_undamaged.h5 results/fig13_sec4_burst_wave.png
 python3 scripts/ldem-plot damage results/sec4_damaged.h5 -o results/fig12_sec4_damage.png
 python3 scripts/ldem-plot displacement results/sec4_undamaged.h5 results/sec4_damaged.h5 \
   -o results/fig13_sec4_displacement.png

@@ -3,7 +3,7 @@
 zone, the dissipated energy, and whether the cracked ground filters the burst's
 wave, from the three runs of scripts/run-sec4.sh.
 
-usage: sec4-summary.py DAMAGED.h5 PULSE_ONLY.h5 UNDAMAGED.h5
+usage: sec4-summary.py DAMAGED.h5 PULSE_ONLY.h5 UNDAMAGED.h5 [MAPS.png]
 
 The burst's wave in cracked ground is DAMAGED - PULSE_ONLY (the two runs share
 stage 1 bit for bit), compared with UNDAMAGED (the burst through intact ground),
@@ -54,6 +54,8 @@ def line_z(f):
 
 def main():
     damaged, pulse, intact = (h5py.File(p, "r") for p in sys.argv[1:4])
+    if len(sys.argv) > 4:
+        burst_maps(damaged, pulse, intact, sys.argv[4])
     damage_summary("damaged (pulse + burst)", damaged)
     damage_summary("undamaged (burst alone)", intact)
     t2 = stage_start(damaged)
@@ -79,6 +81,48 @@ def main():
     for label, t, z in (("cracked", td[after] - t2, burst[after, 0]), ("intact", ti, zi[:, 0])):
         j = np.argmax(np.abs(z) >= 0.1 * np.abs(z).max())
         print(f"  first motion at x = {x[0]:.2f} m ({label}): {t[j]:.4f} s into the burst")
+
+
+def burst_maps(damaged, pulse, intact, out):
+    """|u| of the burst's wave on the plane y = 0 (corner nodes, j = 0), cracked
+    ground (damaged - pulse-only) against intact ground, at the same times into
+    the burst stage, x 0..40 m: the paper's Fig. 13 for the burst alone."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    t2 = stage_start(damaged)
+    lat = damaged["lattice"]
+    nx, ny, nz = (int(n) for n in lat.attrs["cells"])
+    h = float(lat.attrs["cell_size"])
+    x0, _, z0 = lat.attrs["origin"]
+    td, ti = damaged["snapshots/time"][:], intact["snapshots/time"][:]
+    pairs = [(i, int(np.argmin(abs(td - t2 - t)))) for i, t in enumerate(ti) if t > 0]
+    cols = int(40 / h) + 1
+    fig, axes = plt.subplots(len(pairs), 2, figsize=(11, 2.4 * len(pairs)), squeeze=False)
+
+    def field(f, k):
+        u = f["snapshots/corner_displacement"][k].reshape(nz + 1, ny + 1, nx + 1, 3)
+        return u[:, ny // 2, :cols, :]
+
+    for row, (i, k) in enumerate(pairs):
+        cracked = np.linalg.norm(field(damaged, k) - field(pulse, k), axis=-1)
+        whole = np.linalg.norm(field(intact, i), axis=-1)
+        # A few loose nodes at the patch (bars the load broke) would set the
+        # scale; the 99th percentile shows the wave.
+        vmax = np.percentile(np.concatenate([cracked.ravel(), whole.ravel()]), 99)
+        for col, (m, label) in enumerate(((whole, "intact ground (burst alone)"),
+                                          (cracked, "cracked ground (damaged - pulse only)"))):
+            ax = axes[row][col]
+            im = ax.imshow(m, origin="lower", extent=[x0, x0 + (cols - 1) * h, z0, z0 + nz * h],
+                           vmin=0, vmax=vmax, cmap="magma", aspect="equal")
+            ax.set_title(f"{label}, {ti[i]:.2f} s into the burst", fontsize=9)
+            ax.set_ylabel("z (m)")
+            if row == len(pairs) - 1:
+                ax.set_xlabel("x (m)")
+        fig.colorbar(im, ax=list(axes[row]), label="|u| of the burst's wave (m)", shrink=0.9)
+    fig.suptitle("Section 4: the burst's wave through intact and cracked ground, plane y = 0")
+    fig.savefig(out, dpi=110)
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

@@ -14,7 +14,8 @@ BarDamageConstants bar_damage_constants(const MaterialModel& material, double ch
                                         double cell_size) {
   const BarStiffnessFactors f = bar_stiffness_factors(material.poisson_ratio);
   const double l = cell_size, ld = std::sqrt(3.0) / 2 * l;
-  // E A_n / L_n = phi E L gives A_n = phi L^2; E A_d / L_d = diagonal E L gives A_d = diagonal L L_d.
+  // E A_n / L_n = phi E L gives A_n = phi L^2; E A_d / L_d = diagonal E L gives A_d = diagonal L
+  // L_d.
   const double a_n = f.longitudinal * l * l, a_d = f.diagonal * l * ld;
   BarDamageConstants c;
   c.area_ratio_longitudinal = fracture_area(kEdgeX, l) / a_n;
@@ -101,8 +102,8 @@ void assign_bar_strengths(const Model& model, Lattice& lattice) {
     if (!mat.damage) continue;
     fields[m] = std::make_unique<CorrelatedGaussianField>(
         region, mat.damage->correlation_length, mat.damage->seed, m, lattice.cell_size / 4);
-    weibull[m] = weibull_from_mean_cv(mat.damage->mean_fracture_energy,
-                                      mat.damage->fracture_energy_cv);
+    weibull[m] =
+        weibull_from_mean_cv(mat.damage->mean_fracture_energy, mat.damage->fracture_energy_cv);
     constants[m] = bar_damage_constants(mat, mat.damage->characteristic_length, lattice.cell_size);
   }
   constexpr float kNever = std::numeric_limits<float>::infinity();
@@ -119,11 +120,14 @@ void assign_bar_strengths(const Model& model, Lattice& lattice) {
            ++s) {
         if (!(lattice.stiffness[f][s] > 0)) continue;
         const NodeRef start = bar_start(g, f, s);
-        const std::optional<std::uint16_t> m = bar_damage_material(model, f, start.i, start.j, start.k);
+        const std::optional<std::uint16_t> m =
+            bar_damage_material(model, f, start.i, start.j, start.k);
         if (!m) continue;
         const MaterialModel& mat = model.materials[*m];
-        const double gf = weibull_of_normal((*fields[*m])(bar_midpoint(lattice, f, start)), weibull[*m]);
-        const double eps_p = std::sqrt(gf / (mat.young_modulus * mat.damage->characteristic_length));
+        const double gf =
+            weibull_of_normal((*fields[*m])(bar_midpoint(lattice, f, start)), weibull[*m]);
+        const double eps_p =
+            std::sqrt(gf / (mat.young_modulus * mat.damage->characteristic_length));
         const double factor = f < kDiagonal0 ? constants[*m].rupture_factor_longitudinal
                                              : constants[*m].rupture_factor_diagonal;
         peak[s] = static_cast<float>(eps_p);

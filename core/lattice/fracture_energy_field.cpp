@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "lattice/fracture_energy_field.hpp"
 
-#include <Random123/boxmuller.hpp>
 #include <Random123/philox.h>
+#include <Random123/boxmuller.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -35,7 +35,7 @@ double weibull_of_normal(double z, const WeibullParameters& w) {
 CorrelatedGaussianField::CorrelatedGaussianField(const Box& region, const Vec3& correlation_length,
                                                  std::uint64_t seed, std::uint64_t stream,
                                                  double min_spacing)
-                                                 : seed_(seed), stream_(stream) {
+    : seed_(seed), stream_(stream) {
   for (int a = 0; a < 3; ++a) {
     // Correlation exp(-d^2/L^2) is the self-convolution of exp(-x^2/(2 s^2)) with s = L/2.
     sigma_[a] = 0.5 * correlation_length[a];

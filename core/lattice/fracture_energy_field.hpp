@@ -50,9 +50,9 @@ class CorrelatedGaussianField {
 
   std::uint64_t seed_ = 0, stream_ = 0;
   std::array<double, 3> spacing_{}, sigma_{}, origin_{};
-  std::array<int, 3> radius_{};       // taps each side, in grid points
+  std::array<int, 3> radius_{};         // taps each side, in grid points
   std::array<std::int64_t, 3> dims_{};  // noise points per axis
-  std::vector<float> noise_;          // x fastest
+  std::vector<float> noise_;            // x fastest
 };
 
 }  // namespace ldem

@@ -18,21 +18,23 @@ DamageRecord record_damage(const Simulation& sim) {
   if (!damage.enabled()) return out;
   const Model& model = sim.model();
   std::map<std::pair<int, std::uint32_t>, std::uint64_t> break_step;
-  for (const BarBreak& b : damage.breaks) break_step.emplace(std::pair{int(b.family), b.slot}, b.step);
+  for (const BarBreak& b : damage.breaks)
+    break_step.emplace(std::pair{int(b.family), b.slot}, b.step);
   for (int f = 0; f < kBarFamilyCount; ++f) {
     // A* per unit of stiffness ratio: the full bar of the reference (ground) stiffness.
     const double full_area = fracture_area(f, lat.cell_size);
     for (std::size_t s = 0; s < lat.stiffness[f].size(); ++s) {
       if (!std::isfinite(lat.peak_strain[f][s])) continue;
       const NodeRef start = bar_start(lat.grid, f, s);
-      const std::optional<std::uint16_t> m = bar_damage_material(model, f, start.i, start.j, start.k);
+      const std::optional<std::uint16_t> m =
+          bar_damage_material(model, f, start.i, start.j, start.k);
       if (!m) continue;
       const MaterialModel& mat = model.materials[*m];
       const Vec3 mid = bar_midpoint(lat, f, start);
       // The bar's share of a full bar of its own material: its A* share.
       const BarStiffnessFactors factors = bar_stiffness_factors(mat.poisson_ratio);
-      const double full_stiffness =
-          (f < kDiagonal0 ? factors.longitudinal : factors.diagonal) * mat.young_modulus * lat.cell_size;
+      const double full_stiffness = (f < kDiagonal0 ? factors.longitudinal : factors.diagonal) *
+                                    mat.young_modulus * lat.cell_size;
       const double share = lat.bar_stiffness(f, s) / full_stiffness;
       const double kappa = damage.max_strain[f][s];
       const double eps_p = lat.peak_strain[f][s], eps_r = lat.rupture_strain[f][s];

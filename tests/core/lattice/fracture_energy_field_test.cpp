@@ -90,12 +90,14 @@ TEST(CorrelatedField, MarginalsAndCorrelationMatchTheModel) {
   // Sampling error of a correlation estimate: (1 - rho^2) / sqrt(N_eff), with
   // N_eff the volume over the correlation volume pi^(3/2) L^3 of exp(-d^2/L^2).
   const double rho = c / std::sqrt(a2 * b2), model = std::exp(-1.0);
-  const double n_eff = (n * h) * (m * h) * (q * h) / (std::pow(std::numbers::pi, 1.5) * lc * lc * lc);
+  const double n_eff =
+      (n * h) * (m * h) * (q * h) / (std::pow(std::numbers::pi, 1.5) * lc * lc * lc);
   const double standard_error = (1 - model * model) / std::sqrt(n_eff);
   EXPECT_NEAR(rho, model, 3 * standard_error) << "n_eff " << n_eff;
-  std::printf("G_f mean %.3f (target 50), CV %.4f (target 0.8), rho(L_c) %.4f (model %.4f, "
-              "3 sigma %.4f)\n",
-              mean, cv, rho, model, 3 * standard_error);
+  std::printf(
+      "G_f mean %.3f (target 50), CV %.4f (target 0.8), rho(L_c) %.4f (model %.4f, "
+      "3 sigma %.4f)\n",
+      mean, cv, rho, model, 3 * standard_error);
 }
 
 TEST(CorrelatedField, SameSeedSameBitsAnyThreadCountAndOtherSeedDiffers) {

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // validate() for damage and loading stages: the derived Eq. 7-12 values
 // (SPEC 4's numbers), stage windows in run time, and every bad input named.
-#include <gtest/gtest.h>
 #include <google/protobuf/text_format.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
@@ -46,9 +46,16 @@ v1::Scenario with_stages() {
   second->set_duration(0.03);
   v1::Excitation* p = second->add_excitations();
   const bool parsed = google::protobuf::TextFormat::ParseFromString(
-      R"pb(name: "surface" amplitude: 1e5
+      R"pb(name: "surface"
+           amplitude: 1e5
            time_function { sine_burst { frequency: 50 start_time: 0 end_time: 0.02 } }
-           pressure { face: FACE_Z_MAX rectangle { min { x: 0 y: -0.5 } max { x: 1 y: 0.5 } } })pb",
+           pressure {
+             face: FACE_Z_MAX
+             rectangle {
+               min { x: 0 y: -0.5 }
+               max { x: 1 y: 0.5 }
+             }
+           })pb",
       p);
   EXPECT_TRUE(parsed);
   s.clear_excitations();
@@ -91,7 +98,8 @@ TEST(ValidateDamage, WarnsWhenCellsAreTooLargeForTheCharacteristicLength) {
   const Result<Model> m = validate(s);
   ASSERT_TRUE(m.ok()) << problems(m);
   bool warned = false;
-  for (const std::string& w : m->report.warnings) warned |= w.find("eps_r <= eps_p") != std::string::npos;
+  for (const std::string& w : m->report.warnings)
+    warned |= w.find("eps_r <= eps_p") != std::string::npos;
   EXPECT_TRUE(warned);
 }
 
@@ -104,9 +112,12 @@ TEST(ValidateDamage, BadParametersNameTheirField) {
     EXPECT_TRUE(has_violation(m, base + field, text)) << field << ": " << problems(m);
   };
   check([](v1::DamageParameters& d) { d.set_fracture_energy_cv(0); }, "fracture_energy_cv", "> 0");
-  check([](v1::DamageParameters& d) { d.set_fracture_energy_cv(-0.5); }, "fracture_energy_cv", "> 0");
-  check([](v1::DamageParameters& d) { d.set_fracture_energy_cv(20); }, "fracture_energy_cv", "at most 10");
-  check([](v1::DamageParameters& d) { d.set_mean_fracture_energy(-50); }, "mean_fracture_energy", "> 0");
+  check([](v1::DamageParameters& d) { d.set_fracture_energy_cv(-0.5); }, "fracture_energy_cv",
+        "> 0");
+  check([](v1::DamageParameters& d) { d.set_fracture_energy_cv(20); }, "fracture_energy_cv",
+        "at most 10");
+  check([](v1::DamageParameters& d) { d.set_mean_fracture_energy(-50); }, "mean_fracture_energy",
+        "> 0");
   check([](v1::DamageParameters& d) { d.mutable_correlation_length()->set_y(0); },
         "correlation_length.y", "> 0");
   check([](v1::DamageParameters& d) { d.mutable_correlation_length()->set_z(-1); },
@@ -136,7 +147,8 @@ TEST(ValidateStages, WindowsAreInRunTimeAndEndTimeIsTheirSum) {
   EXPECT_DOUBLE_EQ(*target.release_time, 0.02);
   EXPECT_EQ(burst.value(0.019), 0.0);
   EXPECT_DOUBLE_EQ(burst.value(0.025), TimeFunction(SineBurst{50, 0, 0.02})(0.005));
-  EXPECT_NE(format_report(m.value()).find("burst: 0.02..0.05 s"), std::string::npos) << format_report(m.value());
+  EXPECT_NE(format_report(m.value()).find("burst: 0.02..0.05 s"), std::string::npos)
+      << format_report(m.value());
 }
 
 TEST(ValidateStages, BadStagesNameTheirField) {

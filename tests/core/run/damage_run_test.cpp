@@ -3,8 +3,8 @@
 // barrier, absorbing faces and damage. 1 and 2 threads give bitwise identical
 // result files; the energy balance, with fracture, closes; stages, the damage
 // and the fracture series are in the file.
-#include <gtest/gtest.h>
 #include <google/protobuf/text_format.h>
+#include <gtest/gtest.h>
 #include <hdf5.h>
 
 #include <cmath>
@@ -23,43 +23,96 @@ namespace {
 // patch, then a weak burst, beside a concrete barrier.
 constexpr const char* kScenario = R"pb(
   name: "damage_run"
-  domain { origin { x: 0 y: -0.5 z: 0 } cells_x: 16 cells_y: 2 cells_z: 8 cell_size: 0.5 }
+  domain {
+    origin { x: 0 y: -0.5 z: 0 }
+    cells_x: 16
+    cells_y: 2
+    cells_z: 8
+    cell_size: 0.5
+  }
   materials {
-    name: "ground" young_modulus: 0.33e9 poisson_ratio: 0.25 density: 1750 damping_ratio: 0.01
+    name: "ground"
+    young_modulus: 0.33e9
+    poisson_ratio: 0.25
+    density: 1750
+    damping_ratio: 0.01
     damage {
-      mean_fracture_energy: 50 fracture_energy_cv: 0.8 peak_strain: 1.5e-4
-      correlation_length { x: 0.5 y: 0.5 z: 0.5 } seed: 5
+      mean_fracture_energy: 50
+      fracture_energy_cv: 0.8
+      peak_strain: 1.5e-4
+      correlation_length { x: 0.5 y: 0.5 z: 0.5 }
+      seed: 5
     }
   }
-  materials { name: "concrete" young_modulus: 11.3e9 poisson_ratio: 0.25 density: 2397.5 damping_ratio: 0.05 }
+  materials {
+    name: "concrete"
+    young_modulus: 11.3e9
+    poisson_ratio: 0.25
+    density: 2397.5
+    damping_ratio: 0.05
+  }
   ground_material: "ground"
-  regions { material: "concrete" box { min { x: 4 y: -0.5 z: 2 } max { x: 4.5 y: 0.5 z: 4 } } }
+  regions {
+    material: "concrete"
+    box {
+      min { x: 4 y: -0.5 z: 2 }
+      max { x: 4.5 y: 0.5 z: 4 }
+    }
+  }
   boundaries {
-    x_min: BOUNDARY_KIND_SYMMETRY x_max: BOUNDARY_KIND_ABSORBING y_min: BOUNDARY_KIND_SYMMETRY
-    y_max: BOUNDARY_KIND_SYMMETRY z_min: BOUNDARY_KIND_ABSORBING z_max: BOUNDARY_KIND_FREE
+    x_min: BOUNDARY_KIND_SYMMETRY
+    x_max: BOUNDARY_KIND_ABSORBING
+    y_min: BOUNDARY_KIND_SYMMETRY
+    y_max: BOUNDARY_KIND_SYMMETRY
+    z_min: BOUNDARY_KIND_ABSORBING
+    z_max: BOUNDARY_KIND_FREE
     absorbing_layer { thickness: 1 peak_damping: 300 }
   }
   damping { reference_frequency: 50 }
   stages {
-    name: "pulse" duration: 0.03
+    name: "pulse"
+    duration: 0.03
     excitations {
-      name: "pulse" amplitude: 5e6
+      name: "pulse"
+      amplitude: 5e6
       time_function { parabolic_pulse { start_time: 0 end_time: 0.01 } }
-      pressure { face: FACE_Z_MAX rectangle { min { x: 0 y: -0.5 } max { x: 1 y: 0.5 } } }
+      pressure {
+        face: FACE_Z_MAX
+        rectangle {
+          min { x: 0 y: -0.5 }
+          max { x: 1 y: 0.5 }
+        }
+      }
     }
   }
   stages {
-    name: "burst" duration: 0.03
+    name: "burst"
+    duration: 0.03
     excitations {
-      name: "burst" amplitude: 1e5
+      name: "burst"
+      amplitude: 1e5
       time_function { sine_burst { frequency: 50 start_time: 0 end_time: 0.02 } }
-      pressure { face: FACE_Z_MAX rectangle { min { x: 0 y: -0.5 } max { x: 1 y: 0.5 } } }
+      pressure {
+        face: FACE_Z_MAX
+        rectangle {
+          min { x: 0 y: -0.5 }
+          max { x: 1 y: 0.5 }
+        }
+      }
     }
   }
   outputs {
     energy_interval: 0.001
-    probes { name: "A" point { x: 6 y: 0 z: 4 } }
-    lines { name: "surface" start { x: 0.5 y: 0 z: 4 } end { x: 7.5 y: 0 z: 4 } count: 8 }
+    probes {
+      name: "A"
+      point { x: 6 y: 0 z: 4 }
+    }
+    lines {
+      name: "surface"
+      start { x: 0.5 y: 0 z: 4 }
+      end { x: 7.5 y: 0 z: 4 }
+      count: 8
+    }
     snapshot_times: 0.02
     snapshot_times: 0.05
   }
@@ -86,7 +139,8 @@ RunOutcome run_with(const Model& model, int threads, const std::filesystem::path
 
 TEST(DamageRun, OneAndTwoThreadsGiveTheSameFileAndTheBalanceCloses) {
   const Model model = damaging_model();
-  const auto dir = std::filesystem::temp_directory_path() / ("ldem_damage_run_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("ldem_damage_run_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const RunOutcome one = run_with(model, 1, dir / "one.h5");
   const RunOutcome two = run_with(model, 2, dir / "two.h5");

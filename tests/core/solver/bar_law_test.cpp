@@ -85,9 +85,9 @@ TEST(BarLaw, FollowsTheBilinearLawThroughLoadUnloadReloadAndCompression) {
   // Zero strain, eps_p and the old maxima are vertices, so that no step
   // straddles a kink of the law.
   const double mid = kEpsP + 0.5 * (kEpsR - kEpsP);
-  const std::vector<double> vertices{0,    0.5 * kEpsP, 0,      kEpsP, soft, 0,     -2 * kEpsP, 0,
-                                     soft, mid,         0,      -kEpsP, 0,   mid,   kEpsR,
-                                     2 * kEpsR,         0};
+  const std::vector<double> vertices{0,          0.5 * kEpsP, 0,     kEpsP,     soft, 0,
+                                     -2 * kEpsP, 0,           soft,  mid,       0,    -kEpsP,
+                                     0,          mid,         kEpsR, 2 * kEpsR, 0};
   const Walk w = walk(path(vertices, 1000), kEpsP, kEpsR);
   EXPECT_LE(w.max_force_error, 1e-12 * kEpsP);
   EXPECT_EQ(w.kappa, 2 * kEpsR);
@@ -120,10 +120,12 @@ TEST(BarLaw, BrokenBarDissipatesGfTimesFractureArea) {
   for (int family : {int(kEdgeX), int(kDiagonal0)}) {
     const bool diagonal = family == kDiagonal0;
     const double l0 = diagonal ? std::sqrt(3.0) / 2 * l : l;
-    const double k = (diagonal ? f.diagonal : f.longitudinal) * ground.young_modulus * l;  // E A / L0
+    const double k =
+        (diagonal ? f.diagonal : f.longitudinal) * ground.young_modulus * l;  // E A / L0
     for (double gf : {5.0, 50.0, 180.0}) {
       const double eps_p = std::sqrt(gf / (ground.young_modulus * d_eq));
-      const double eps_r = eps_p * (diagonal ? c.rupture_factor_diagonal : c.rupture_factor_longitudinal);
+      const double eps_r =
+          eps_p * (diagonal ? c.rupture_factor_diagonal : c.rupture_factor_longitudinal);
       const Walk w = walk(path({0, eps_p, eps_r, 1.5 * eps_r, 0}, 4000), eps_p, eps_r);
       const double dissipated = k * l0 * l0 * w.work;
       const double expected = gf * fracture_area(family, l);

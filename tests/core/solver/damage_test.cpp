@@ -52,7 +52,8 @@ TEST(DamageSpecimen, SoftensBreaksAndBalancesItsEnergy) {
   ASSERT_TRUE(lat.has_damage());
   std::vector<std::size_t> pulled;
   for (std::uint32_t k = 0; k <= kCellsYZ; ++k) {
-    for (std::uint32_t j = 0; j <= kCellsYZ; ++j) pulled.push_back(lat.grid.corner_slot(kCellsX, j, k));
+    for (std::uint32_t j = 0; j <= kCellsYZ; ++j)
+      pulled.push_back(lat.grid.corner_slot(kCellsX, j, k));
   }
   ForceField cf, zf;
   double peak_force = 0, peak_at = 0, max_work = 0, max_residual = 0, last_force = 0;
@@ -94,15 +95,17 @@ TEST(DamageSpecimen, SoftensBreaksAndBalancesItsEnergy) {
                                               d.start_node[3 * b + 2])
                        : lat.grid.centre_slot(d.start_node[3 * b], d.start_node[3 * b + 1],
                                               d.start_node[3 * b + 2]));
-      unbroken_dissipated += lat.bar_stiffness(f, slot) * l0 * l0 *
-                             dissipated_ratio(d.max_strain[b], d.peak_strain[b], d.rupture_strain[b]);
+      unbroken_dissipated +=
+          lat.bar_stiffness(f, slot) * l0 * l0 *
+          dissipated_ratio(d.max_strain[b], d.peak_strain[b], d.rupture_strain[b]);
     }
   }
   const double fracture = sim.ledger().fracture;
-  std::printf("peak pull %.4g N at t = %.4f s, final %.3g N; %zu broken, %zu damaged bars; "
-              "fracture %.6g J = broken G_f A* %.6g J + unbroken %.6g J; residual/work %.2e\n",
-              peak_force, peak_at, last_force, broken, damaged, fracture, broken_gf_area,
-              unbroken_dissipated, max_residual / max_work);
+  std::printf(
+      "peak pull %.4g N at t = %.4f s, final %.3g N; %zu broken, %zu damaged bars; "
+      "fracture %.6g J = broken G_f A* %.6g J + unbroken %.6g J; residual/work %.2e\n",
+      peak_force, peak_at, last_force, broken, damaged, fracture, broken_gf_area,
+      unbroken_dissipated, max_residual / max_work);
   // The curve rises, peaks and softens to nothing: the specimen is in two pieces.
   EXPECT_TRUE(softened_while_pulling);
   EXPECT_LT(peak_at, kRampTime);

@@ -71,7 +71,7 @@ Result<ArrivalSummary> summarise_arrivals(const Model& model,
   }
   const ExcitationModel& source = model.excitations.front();
   // The function runs from its stage's start (0 without stages).
-  const double window = model.end_time - source.active_from;
+  const double window = std::min(model.end_time, source.active_until) - source.active_from;
   std::optional<double> source_first =
       source_pick_time(source.time_function, window, PickRule::FirstMotion, kFirstMotionFraction);
   std::optional<double> source_group =
@@ -112,17 +112,20 @@ Result<ArrivalSummary> summarise_arrivals(const Model& model,
     row.distance = std::hypot(q.x - o.x, q.y - o.y, q.z - o.z);
     row.phi_degrees =
         std::atan2(o.z - q.z, std::hypot(q.x - o.x, q.y - o.y)) * 180 / std::numbers::pi;
-    std::vector<double> magnitude, uz;
-    magnitude.reserve(probe.displacement.size());
-    uz.reserve(probe.displacement.size());
-    for (const auto& u : probe.displacement) {
-      magnitude.push_back(std::hypot(u[0], u[1], u[2]));
-      uz.push_back(u[2]);
+    // Only the source's stage: a later stage's loads would be picked as its waves.
+    std::vector<double> time, magnitude, uz;
+    for (std::size_t i = 0; i < probe.time.size(); ++i) {
+      if (probe.time[i] >= source.active_from && probe.time[i] < source.active_until) {
+        const auto& u = probe.displacement[i];
+        time.push_back(probe.time[i]);
+        magnitude.push_back(std::hypot(u[0], u[1], u[2]));
+        uz.push_back(u[2]);
+      }
     }
-    if (const auto t = first_motion_time(probe.time, magnitude, kFirstMotionFraction)) {
+    if (const auto t = first_motion_time(time, magnitude, kFirstMotionFraction)) {
       row.first_motion = *t - *source_first;
     }
-    if (const auto t = group_arrival_time(probe.time, uz, kGroupArrivalFraction)) {
+    if (const auto t = group_arrival_time(time, uz, kGroupArrivalFraction)) {
       row.group_arrival = *t - *source_group;
     }
     row.theory_p = row.distance / summary.p_wave_speed;

@@ -63,10 +63,12 @@ struct ArrivalSummary {
 Vec3 excitation_point(const Model& model, const ExcitationModel& excitation);
 
 /// Picks the first motion of |u| and the group arrival of u_z at every probe,
-/// with the model's first excitation as the source (its function shifted to
-/// its stage's start) and the ground material's speeds. kFailedPrecondition when the model has no
-/// excitation or its time function never moves (nothing to measure from); kInvalidArgument, naming
-/// the probe, when a probe's times and displacement rows differ in number. Pure.
+/// with the model's first excitation as the source and the ground material's
+/// speeds. In a staged run only the source's stage is used: its function is
+/// shifted to the stage's start and the histories are cut to the stage. kFailedPrecondition when
+/// the model has no excitation or its time function never moves (nothing to measure from);
+/// kInvalidArgument, naming the probe, when a probe's times and displacement rows differ in number.
+/// Pure.
 Result<ArrivalSummary> summarise_arrivals(const Model& model,
                                           std::span<const ProbeHistoryView> probes);
 

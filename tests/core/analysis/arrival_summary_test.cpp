@@ -87,6 +87,29 @@ TEST(ArrivalSummary, AngleBelowTheSurfaceIsMeasuredFromTheSource) {
   EXPECT_FALSE(summary->probes[0].group_arrival_error.has_value());
 }
 
+TEST(ArrivalSummary, StagedSourceIsPickedWithinItsStageOnly) {
+  // The source runs in a stage from 0.1 to 0.3 s; a louder burst at 0.35 s (a
+  // later stage's load) must not move the picks.
+  Model m = sim1_like();
+  m.excitations[0].active_from = 0.1;
+  m.excitations[0].active_until = 0.3;
+  const double dt = 5e-4, delay = 0.05;
+  History h;
+  for (double t = 0; t <= m.end_time; t += dt) {
+    const double own = m.excitations[0].time_function(t - 0.1 - delay);
+    const double later = 10 * TimeFunction(SineBurst{50, 0, 0.1})(t - 0.35);
+    h.time.push_back(t);
+    h.displacement.push_back({0, 0, 1e-4 * (own + later)});
+  }
+  const ProbeHistoryView view{"A", {24.75, 0, 23.75}, h.time, h.displacement};
+  auto summary = summarise_arrivals(m, std::span(&view, 1));
+  ASSERT_TRUE(summary.ok()) << summary.status().to_string();
+  const ProbeArrivals& a = summary->probes[0];
+  ASSERT_TRUE(a.first_motion && a.group_arrival);
+  EXPECT_LT(std::abs(*a.first_motion - delay), dt);
+  EXPECT_LT(std::abs(*a.group_arrival - delay), dt);
+}
+
 TEST(ArrivalSummary, PressurePatchSourceIsThePatchCentreOnItsFace) {
   Model m = sim1_like();
   PressureTarget patch;

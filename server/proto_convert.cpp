@@ -118,7 +118,13 @@ v1::Failure failure_from(const Status& status) {
 }
 
 google::protobuf::Timestamp now_timestamp() {
-  return google::protobuf::util::TimeUtil::GetCurrentTime();
+  // Not TimeUtil::GetCurrentTime(): protobuf 3.21's has whole seconds only.
+  const auto since_epoch = std::chrono::system_clock::now().time_since_epoch();
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(since_epoch).count();
+  google::protobuf::Timestamp t;
+  t.set_seconds(ns / 1000000000);
+  t.set_nanos(int(ns % 1000000000));
+  return t;
 }
 
 double seconds_between(const google::protobuf::Timestamp& from,

@@ -42,6 +42,13 @@ inline constexpr bool kUnderTsan = true;
 inline constexpr double kSlowdown = 1;
 inline constexpr bool kUnderTsan = false;
 #endif
+/// Sanitizers reserve terabytes of address space for their shadow memory,
+/// so a worker under them cannot run with an RLIMIT_AS.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kUnderSanitizer = true;
+#else
+inline constexpr bool kUnderSanitizer = false;
+#endif
 
 /// A fresh directory under the system's temp dir, removed at the end.
 class TempDir {
@@ -90,6 +97,9 @@ class Daemon {
   /// Starts the daemon and waits until it listens. Fails the test if it does
   /// not within 30 s.
   void start() {
+    // libgomp is not built with ThreadSanitizer either: the daemon's own
+    // validation then runs single-threaded (workers get --worker-threads 1).
+    if (kUnderTsan) setenv("OMP_NUM_THREADS", "1", 1);
     fs::remove(dir_.path() / "ldemd.port");
     std::vector<std::string> argv = {LDEMD_PATH, "--data-dir",          dir_.path().string(),
                                      "--listen", "127.0.0.1:0",         "--worker-threads",

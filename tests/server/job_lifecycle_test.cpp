@@ -418,5 +418,24 @@ TEST(JobLifecycle, HealthCheckingAnswersServing) {
   EXPECT_EQ(bytes, std::string("\x08\x01", 2));
 }
 
+TEST(JobLifecycle, ServerReflectionListsTheJobServiceAndHealth) {
+  Daemon daemon;
+  // A raw ServerReflectionRequest{list_services: ""} (field 7) from Python's
+  // grpcio; the reply names every service.
+  const std::string script =
+      "import grpc, sys\n"
+      "ch = grpc.insecure_channel('127.0.0.1:" +
+      std::to_string(daemon.port()) +
+      "')\n"
+      "call = ch.stream_stream('/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo',"
+      " request_serializer=lambda x: x, response_deserializer=lambda x: x)\n"
+      "reply = next(iter(call(iter([b'\\x3a\\x00']), timeout=10)))\n"
+      "sys.exit(0 if b'ldem.v1.JobService' in reply and b'grpc.health.v1.Health' in reply else "
+      "1)\n";
+  const fs::path path = daemon.data_dir() / "reflection.py";
+  std::ofstream(path) << script;
+  EXPECT_EQ(shell("/usr/bin/python3 " + path.string()), 0);
+}
+
 }  // namespace
 }  // namespace ldem::testing

@@ -53,7 +53,7 @@ TEST(WorkerFailure, AWorkerKilledWithSigkillFailsOnlyItsJobWithTheReason) {
 }
 
 TEST(WorkerFailure, AScenarioThatExhaustsTheWorkersMemoryLimitFailsWithOutOfMemory) {
-  if (kUnderTsan) GTEST_SKIP() << "ThreadSanitizer's shadow memory does not fit an RLIMIT_AS";
+  if (kUnderSanitizer) GTEST_SKIP() << "a sanitizer's shadow memory does not fit an RLIMIT_AS";
   // The worker's own address space (libraries, thread stacks) first, measured
   // on a running worker of a tiny model; the limit then leaves 16 MiB more,
   // and the big model needs about 70 MiB (glibc gives back its spare arena

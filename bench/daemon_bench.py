@@ -1,0 +1,164 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
+"""Figures of the daemon ldemd, measured against a real daemon on loopback
+with the Python gRPC client (python3-grpcio):
+
+  submit_to_running   seconds from SubmitJob being called to the job's RUNNING
+                      event (the daemon's timestamp), idle daemon, median/p95
+  watchers            the solver's wall time (Job.result.wall_seconds) and the
+                      submit-to-end time of one job with 0 and with 50 watchers
+                      streaming every event
+  fetch               MB/s of FetchResult of one result file
+
+Sample runs:
+  bench/daemon_bench.py build/release/server/ldemd
+  bench/daemon_bench.py build/release/server/ldemd --quick   # seconds, for a smoke run
+
+It prints one JSON record a line. It is not a test: nothing fails on a time.
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def load_stubs(out):
+    """Generates the Python stubs of proto/ into `out` and imports them."""
+    protos = [os.path.join(ROOT, "proto/ldem/v1", p) for p in ("scenario.proto", "service.proto")]
+    subprocess.run(
+        ["protoc", "--proto_path=" + os.path.join(ROOT, "proto"), "--python_out=" + out,
+         "--grpc_out=" + out, "--plugin=protoc-gen-grpc=/usr/bin/grpc_python_plugin"] + protos,
+        check=True)
+    for d in ("ldem", "ldem/v1"):
+        open(os.path.join(out, d, "__init__.py"), "a").close()
+    sys.path.insert(0, out)
+    global pb, rpc, scenario_pb, text_format, grpc
+    import grpc
+    from google.protobuf import text_format
+    from ldem.v1 import scenario_pb2 as scenario_pb
+    from ldem.v1 import service_pb2 as pb
+    from ldem.v1 import service_pb2_grpc as rpc
+
+
+def start_daemon(ldemd, data_dir, extra):
+    port_file = os.path.join(data_dir, "ldemd.port")
+    log = open(os.path.join(data_dir, "ldemd.log"), "a")
+    proc = subprocess.Popen([ldemd, "--data-dir", data_dir, "--listen", "127.0.0.1:0",
+                             "--log-level", "warn"] + extra, stdout=log, stderr=log)
+    while not os.path.exists(port_file):
+        if proc.poll() is not None:
+            sys.exit("ldemd exited at start; see " + log.name)
+        time.sleep(0.02)
+    port = open(port_file).read().strip()
+    channel = grpc.insecure_channel("127.0.0.1:" + port,
+                                    options=[("grpc.max_receive_message_length", 64 << 20)])
+    return proc, rpc.JobServiceStub(channel)
+
+
+def small_scenario(end_time):
+    s = text_format.Parse(open(os.path.join(ROOT, "tests/data/small_valid.textproto")).read(),
+                          scenario_pb.Scenario())
+    s.time.end_time = end_time
+    return s
+
+
+def wait_done(stub, job_id):
+    for _ in stub.WatchJob(pb.WatchJobRequest(job_id=job_id)):
+        pass
+    return stub.GetJob(pb.GetJobRequest(job_id=job_id))
+
+
+def bench_submit_to_running(stub, repetitions):
+    latencies = []
+    for _ in range(repetitions):
+        before = time.time()
+        job = stub.SubmitJob(pb.SubmitJobRequest(scenario=small_scenario(0.05)))
+        for e in stub.WatchJob(pb.WatchJobRequest(job_id=job.job_id)):
+            if e.WhichOneof("kind") == "state_change" and e.state_change.state == pb.Job.RUNNING:
+                latencies.append(e.time.seconds + e.time.nanos * 1e-9 - before)
+        wait_done(stub, job.job_id)
+    latencies.sort()
+    return {"figure": "submit_to_running", "jobs": repetitions,
+            "median_seconds": statistics.median(latencies),
+            "p95_seconds": latencies[int(0.95 * (len(latencies) - 1))]}
+
+
+def bench_watchers(stub, watchers, end_time, repetitions):
+    walls, totals, events = [], [], 0
+    for _ in range(repetitions):
+        before = time.time()
+        job = stub.SubmitJob(pb.SubmitJobRequest(scenario=small_scenario(end_time)))
+        counts = [0] * watchers
+
+        def follow(i):
+            for _ in stub.WatchJob(pb.WatchJobRequest(job_id=job.job_id)):
+                counts[i] += 1
+
+        threads = [threading.Thread(target=follow, args=(i,)) for i in range(watchers)]
+        for t in threads:
+            t.start()
+        done = wait_done(stub, job.job_id)
+        for t in threads:
+            t.join()
+        totals.append(time.time() - before)
+        walls.append(done.result.wall_seconds)
+        events = max(counts) if counts else events
+    return {"figure": "watchers", "watchers": watchers, "steps": done.progress.total_steps,
+            "events_per_watcher": events, "solver_wall_seconds_median": statistics.median(walls),
+            "submit_to_end_seconds_median": statistics.median(totals)}
+
+
+def bench_fetch(stub, repetitions):
+    # A result with snapshots of a larger lattice: tens of MB.
+    s = small_scenario(0.02)
+    s.domain.cells_x, s.domain.cells_y, s.domain.cells_z = 60, 20, 40
+    del s.outputs.lines[:]
+    del s.outputs.probes[:]
+    s.outputs.ClearField("snapshot_times")
+    s.outputs.snapshot_times.extend([0.002 * k for k in range(1, 10)])
+    job = stub.SubmitJob(pb.SubmitJobRequest(scenario=s))
+    done = wait_done(stub, job.job_id)
+    size = done.result.size_bytes
+    rates = []
+    for _ in range(repetitions):
+        start, got = time.perf_counter(), 0
+        for chunk in stub.FetchResult(pb.FetchResultRequest(job_id=job.job_id)):
+            got += len(chunk.data)
+        assert got == size
+        rates.append(size / (time.perf_counter() - start) / 1e6)
+    return {"figure": "fetch", "bytes": size, "mb_per_second_median": statistics.median(rates)}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("ldemd", help="path of the ldemd binary")
+    parser.add_argument("--quick", action="store_true", help="tiny sizes, for a smoke run")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        load_stubs(tmp)
+        data = os.path.join(tmp, "data")
+        os.makedirs(data)
+        proc, stub = start_daemon(os.path.abspath(args.ldemd), data,
+                                  ["--worker-threads", "1", "--checkpoint-interval", "-1"])
+        try:
+            reps = 3 if args.quick else 20
+            print(json.dumps(bench_submit_to_running(stub, reps)), flush=True)
+            end_time = 0.2 if args.quick else 6.0
+            for watchers in (0, 50):
+                print(json.dumps(bench_watchers(stub, watchers, end_time, 1 if args.quick else 3)),
+                      flush=True)
+            print(json.dumps(bench_fetch(stub, 1 if args.quick else 5)), flush=True)
+        finally:
+            proc.terminate()
+            proc.wait()
+
+
+if __name__ == "__main__":
+    main()

@@ -437,5 +437,28 @@ TEST(JobLifecycle, ServerReflectionListsTheJobServiceAndHealth) {
   EXPECT_EQ(shell("/usr/bin/python3 " + path.string()), 0);
 }
 
+TEST(JobLifecycle, TheMetricsEndpointCountsJobsByStateAndSteps) {
+  std::random_device rd;
+  const int port = 20000 + int(rd() % 30000);
+  Daemon daemon({"--metrics-port", std::to_string(port)});
+  auto stub = daemon.stub();
+  const v1::Job job = submit(*stub, small_scenario());
+  wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED);
+  std::this_thread::sleep_for(1500ms);  // the gauges are refreshed every second
+  const fs::path out = daemon.data_dir() / "metrics.txt";
+  ASSERT_EQ(shell("/usr/bin/python3 -c \"import urllib.request, sys; "
+                  "open(sys.argv[2], 'wb').write(urllib.request.urlopen("
+                  "'http://127.0.0.1:' + sys.argv[1] + '/metrics', timeout=10).read())\" " +
+                  std::to_string(port) + " " + out.string()),
+            0);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("ldem_jobs{state=\"succeeded\"} 1"), std::string::npos) << text;
+  EXPECT_NE(text.find("ldem_queue_length 0"), std::string::npos) << text;
+  EXPECT_NE(text.find("ldem_simulated_steps_total 79"), std::string::npos) << text;
+  EXPECT_NE(text.find("ldem_job_duration_seconds_count{state=\"succeeded\"} 1"), std::string::npos)
+      << text;
+}
+
 }  // namespace
 }  // namespace ldem::testing

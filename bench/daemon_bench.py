@@ -116,13 +116,14 @@ def bench_watchers(stub, watchers, end_time, repetitions):
 
 
 def bench_fetch(stub, repetitions):
-    # A result with snapshots of a larger lattice: tens of MB.
-    s = small_scenario(0.02)
+    # A result with many snapshots of a larger lattice, once the wave has
+    # filled it (zeros would compress away): tens of MB.
+    s = small_scenario(0.1)
     s.domain.cells_x, s.domain.cells_y, s.domain.cells_z = 60, 20, 40
     del s.outputs.lines[:]
     del s.outputs.probes[:]
     s.outputs.ClearField("snapshot_times")
-    s.outputs.snapshot_times.extend([0.002 * k for k in range(1, 10)])
+    s.outputs.snapshot_times.extend([0.06 + 0.001 * k for k in range(40)])
     job = stub.SubmitJob(pb.SubmitJobRequest(scenario=s))
     done = wait_done(stub, job.job_id)
     size = done.result.size_bytes
@@ -140,6 +141,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("ldemd", help="path of the ldemd binary")
     parser.add_argument("--quick", action="store_true", help="tiny sizes, for a smoke run")
+    parser.add_argument("--figures", default="submit,watchers,fetch",
+                        help="which figures, comma-separated (default: all)")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         load_stubs(tmp)
@@ -148,13 +151,17 @@ def main():
         proc, stub = start_daemon(os.path.abspath(args.ldemd), data,
                                   ["--worker-threads", "1", "--checkpoint-interval", "-1"])
         try:
-            reps = 3 if args.quick else 20
-            print(json.dumps(bench_submit_to_running(stub, reps)), flush=True)
-            end_time = 0.2 if args.quick else 6.0
-            for watchers in (0, 50):
-                print(json.dumps(bench_watchers(stub, watchers, end_time, 1 if args.quick else 3)),
-                      flush=True)
-            print(json.dumps(bench_fetch(stub, 1 if args.quick else 5)), flush=True)
+            figures = args.figures.split(",")
+            if "submit" in figures:
+                reps = 3 if args.quick else 20
+                print(json.dumps(bench_submit_to_running(stub, reps)), flush=True)
+            if "watchers" in figures:
+                end_time = 0.2 if args.quick else 6.0
+                for watchers in (0, 50):
+                    print(json.dumps(bench_watchers(stub, watchers, end_time,
+                                                    1 if args.quick else 3)), flush=True)
+            if "fetch" in figures:
+                print(json.dumps(bench_fetch(stub, 1 if args.quick else 5)), flush=True)
         finally:
             proc.terminate()
             proc.wait()

@@ -13,11 +13,15 @@ packages=(
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev
   libsqlite3-dev
+  # ldemd: metrics, journald, SHA-256/TLS, test certificates
+  prometheus-cpp-dev libsystemd-dev openssl
   libssl-dev
   libcli11-dev
   libomp-dev
   libbenchmark-dev
-  python3-h5py python3-numpy
+  # XDMF readers for the sidecar test (replaces python3-vtk9, which has none)
+  python3-paraview
+  python3-h5py python3-numpy python3-matplotlib python3-grpcio python3-protobuf
 )
 
 missing=()

@@ -102,6 +102,12 @@ Connection::Connection(ConnectionSettings settings,
     : settings_(std::move(settings)) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(kMaxReceiveBytes);
+  // gRPC's own reconnect backoff (1 s growing to 120 s) would make a call
+  // fail at once while the channel waits; keep it as short as the
+  // follower's, so that a restarted daemon is found within seconds.
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 250);
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 250);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 5000);
   if (!settings_.tls_server_name.empty()) args.SetSslTargetNameOverride(settings_.tls_server_name);
   channel_ = grpc::CreateCustomChannel(settings_.server, credentials, args);
   stub_ = v1::JobService::NewStub(channel_);
@@ -125,6 +131,10 @@ std::unique_ptr<grpc::ClientContext> Connection::unary_context() const {
 
 bool Connection::wait_until_connected() const {
   return channel_->WaitForConnected(deadline_after(settings_.timeout));
+}
+
+bool Connection::wait_for_connection(std::chrono::milliseconds limit) const {
+  return channel_->WaitForConnected(deadline_after(limit));
 }
 
 RemoteError Connection::explain(const grpc::Status& status, const grpc::ClientContext& context,

@@ -47,6 +47,8 @@ class Connection {
   /// Waits up to the --timeout for the channel to connect; false when it
   /// cannot (then calls would fail with UNAVAILABLE).
   bool wait_until_connected() const;
+  /// Tries to (re)connect for up to `limit`; true as soon as it is connected.
+  bool wait_for_connection(std::chrono::milliseconds limit) const;
 
   /// Explains a failed call. `scenario_call`: INVALID_ARGUMENT means an
   /// invalid scenario (exit 3) rather than a bad request (exit 2).

@@ -84,8 +84,10 @@ FollowResult follow_job(Connection& connection, const std::string& job_id, JobEv
       result.error = why;
       return result;
     }
-    sink.on_connection_lost(why, delay);
-    std::this_thread::sleep_for(delay);
+    sink.on_connection_lost(why);
+    // Not faster than the first delay, and on as soon as the daemon is back.
+    std::this_thread::sleep_for(kFirstDelay);
+    (void)connection.wait_for_connection(delay);
     delay = std::min(delay * 2, kLongestDelay);
   }
 }

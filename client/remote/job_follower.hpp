@@ -19,8 +19,8 @@ class JobEventSink {
  public:
   virtual ~JobEventSink() = default;
   virtual void on_event(const v1::JobEvent& event) = 0;
-  /// The stream broke; the next try comes after `delay`.
-  virtual void on_connection_lost(const RemoteError& why, std::chrono::milliseconds delay) = 0;
+  /// The stream broke; the follower keeps trying to reconnect.
+  virtual void on_connection_lost(const RemoteError& why) = 0;
   /// A new stream is open again, resuming at `from_sequence`.
   virtual void on_reconnected(std::uint64_t from_sequence) = 0;
 };
@@ -40,8 +40,9 @@ struct FollowResult {
 /// Streams `job_id`'s events into `sink` until its Outcome event. Before the
 /// first stream it waits up to --timeout for a connection, and gives up at
 /// once (exit 4) when there is none; later, transient failures (UNAVAILABLE,
-/// a stream that ends without an Outcome) are retried with exponential
-/// backoff (0.25 s doubling to 5 s) for `retry_for`. Other errors (NOT_FOUND,
+/// a stream that ends without an Outcome) are retried for `retry_for`: each
+/// try waits for the connection up to 0.25 s doubling to 5 s, and goes on as
+/// soon as the daemon is back. Other errors (NOT_FOUND,
 /// UNAUTHENTICATED, ...) end it at once.
 FollowResult follow_job(Connection& connection, const std::string& job_id, JobEventSink& sink,
                         const FollowOptions& options);

@@ -20,6 +20,9 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+constexpr std::chrono::milliseconds kFirstDelay{250};
+constexpr std::chrono::milliseconds kLongestDelay{5000};
+
 RemoteError local_error(const std::string& code, std::string message) {
   RemoteError e;
   e.exit_code = kExitError;
@@ -91,7 +94,7 @@ std::optional<RemoteError> stream_into(Connection& connection, const v1::Job& jo
   const std::uint64_t size = job.result().size_bytes();
   // When the connection was lost; unset (min) while it is up.
   Clock::time_point lost_since = Clock::time_point::min();
-  std::chrono::milliseconds delay{250};
+  std::chrono::milliseconds delay = kFirstDelay;
   while (offset < size) {
     auto context = connection.stream_context();
     v1::FetchResultRequest request;
@@ -131,8 +134,10 @@ std::optional<RemoteError> stream_into(Connection& connection, const v1::Job& jo
           "\n  gave up; run the same fetch again to resume from byte " + std::to_string(offset);
       return why;
     }
-    std::this_thread::sleep_for(delay);
-    delay = std::min(delay * 2, std::chrono::milliseconds(5000));
+    // Not faster than the first delay, and on as soon as the daemon is back.
+    std::this_thread::sleep_for(kFirstDelay);
+    (void)connection.wait_for_connection(delay);
+    delay = std::min(delay * 2, kLongestDelay);
   }
   return std::nullopt;
 }

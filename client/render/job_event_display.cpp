@@ -78,9 +78,8 @@ void JobEventDisplay::on_event(const v1::JobEvent& event) {
     case v1::JobEvent::kCheckpoint:
       if (!progress_.terminal()) {
         char text[96];
-        std::snprintf(text, sizeof text, "checkpoint at step %llu (t = %.6g s)",
-                      static_cast<unsigned long long>(event.checkpoint().step()),
-                      event.checkpoint().time());
+        std::snprintf(text, sizeof text, "checkpoint at step %llu",
+                      static_cast<unsigned long long>(event.checkpoint().step()));
         progress_.note(text, when);
       }
       break;
@@ -92,14 +91,13 @@ void JobEventDisplay::on_event(const v1::JobEvent& event) {
   }
 }
 
-void JobEventDisplay::on_connection_lost(const RemoteError& why, std::chrono::milliseconds delay) {
+void JobEventDisplay::on_connection_lost(const RemoteError& why) {
   if (quiet_ || reported_loss_) return;
   reported_loss_ = true;
   progress_.finish();
   // To stderr even under -o json: stdout stays one JSON event per line.
-  std::fprintf(stderr, "%s connection lost (%s); reconnecting (next try in %.2g s)\n",
-               utc_timestamp(wall_clock_now()).c_str(), why.code.c_str(),
-               double(delay.count()) / 1000);
+  std::fprintf(stderr, "%s connection lost (%s); reconnecting\n",
+               utc_timestamp(wall_clock_now()).c_str(), why.code.c_str());
   std::fflush(stderr);
 }
 

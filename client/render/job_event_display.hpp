@@ -18,7 +18,7 @@ class JobEventDisplay final : public JobEventSink {
   JobEventDisplay(std::string job_id, std::FILE* out, bool quiet, bool json);
 
   void on_event(const v1::JobEvent& event) override;
-  void on_connection_lost(const RemoteError& why, std::chrono::milliseconds delay) override;
+  void on_connection_lost(const RemoteError& why) override;
   void on_reconnected(std::uint64_t from_sequence) override;
   /// Ends the live line.
   void finish() { progress_.finish(); }

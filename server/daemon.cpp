@@ -142,7 +142,6 @@ int run_daemon(const v1::DaemonConfig& config) {
     return 1;
   }
   const std::string bound = host_of(address) + ":" + std::to_string(port);
-  write_atomically(data_dir / "ldemd.port", std::to_string(port) + "\n");
   if (config.metrics_port() != 0) {
     const std::string metrics_address =
         host_of(address) + ":" + std::to_string(config.metrics_port());
@@ -158,6 +157,8 @@ int run_daemon(const v1::DaemonConfig& config) {
   spdlog::info("ldemd {} listening on {} ({}), data in {}, {} job(s) at once", LDEM_VERSION, bound,
                config.tls().cert_file().empty() ? "plaintext" : "TLS", data_dir.string(),
                config.concurrency());
+  // Last: the port file tells scripts and tests that the daemon is ready.
+  write_atomically(data_dir / "ldemd.port", std::to_string(port) + "\n");
 
   const sigset_t signals = stop_signals();
   int signal = 0;

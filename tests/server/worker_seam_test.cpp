@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <random>
+#include <thread>
 
 #include "framing.hpp"
 #include "io/scenario_file.hpp"
@@ -23,12 +24,15 @@ namespace fs = std::filesystem;
 TEST(Framing, MessagesRoundTripThroughASocketInOrderAndEndCleanly) {
   int fds[2];
   ASSERT_EQ(socketpair(AF_UNIX, SOCK_STREAM, 0, fds), 0);
-  for (int i = 0; i < 100; ++i) {
-    v1::WorkerEvent e;
-    e.set_warning(std::string(std::size_t(i) * 37, 'x'));
-    ASSERT_TRUE(write_message(fds[0], e));
-  }
-  close(fds[0]);
+  // More bytes than a socket buffer holds: the writer runs beside the reader.
+  std::thread writer([fd = fds[0]] {
+    for (int i = 0; i < 100; ++i) {
+      v1::WorkerEvent e;
+      e.set_warning(std::string(std::size_t(i) * 37, 'x'));
+      EXPECT_TRUE(write_message(fd, e));
+    }
+    close(fd);
+  });
   MessageReader reader(fds[1]);
   for (int i = 0; i < 100; ++i) {
     v1::WorkerEvent e;
@@ -37,6 +41,7 @@ TEST(Framing, MessagesRoundTripThroughASocketInOrderAndEndCleanly) {
   }
   v1::WorkerEvent end;
   EXPECT_EQ(reader.read(end), MessageReader::Result::EndOfStream);
+  writer.join();
   close(fds[1]);
 }
 

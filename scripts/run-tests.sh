@@ -1,14 +1,20 @@
 #!/usr/bin/env bash
-# Every test: the release build's unit and validation tests (the paper-sized
-# runs need an optimised build), then the unit tests again under
-# AddressSanitizer + UndefinedBehaviorSanitizer, then the daemon's tests
-# under ThreadSanitizer (only those: they are the multi-threaded code).
+# Every test: the release build's unit, validation, client and server tests
+# (the paper-sized runs need an optimised build), then the core's unit tests
+# again under AddressSanitizer + UndefinedBehaviorSanitizer, then the daemon's
+# tests under ThreadSanitizer (only those: they are the multi-threaded code).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh release
 ctest --preset release -j 2
-scripts/build.sh asan
+cmake --preset asan >/dev/null
+unit_tests=()
+for t in $(cd tests && find core -name '*_test.cpp' | sort); do
+  t=${t%.cpp}
+  unit_tests+=("${t//\//_}")
+done
+cmake --build --preset asan -j "$(nproc)" --target "${unit_tests[@]}"
 ASAN_OPTIONS=detect_leaks=1 ctest --preset asan -j 2
 cmake --preset tsan >/dev/null
 server_tests=(ldemd)

@@ -1,5 +1,6 @@
-# One executable per *_test.cpp, mirroring the source tree. Tests under
-# validation/ run paper-sized scenarios and carry the ctest label `validation`.
+# One executable per *_test.cpp, mirroring the source tree. Labels: `unit`
+# (core), `validation` (paper-sized scenarios), `client` (ldemctl and the Python
+# example end to end against ldemd), `server` (the daemon; also under TSan).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -31,6 +32,9 @@ foreach(src ${LDEM_TEST_SOURCES})
     gtest_discover_tests(${name} PROPERTIES LABELS server ${server_env} DISCOVERY_TIMEOUT 60)
   elseif(rel MATCHES "^validation/")
     gtest_discover_tests(${name} PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
+  elseif(rel MATCHES "^client/")
+    # End to end through ldemctl and ldemd processes: run in the release build.
+    gtest_discover_tests(${name} PROPERTIES LABELS client DISCOVERY_TIMEOUT 60)
   else()
     gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
   endif()
@@ -41,4 +45,4 @@ endforeach()
 add_test(NAME python.submit_and_plot
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/submit_and_plot_test.sh
           $<TARGET_FILE:ldemd> ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR})
-set_tests_properties(python.submit_and_plot PROPERTIES LABELS unit TIMEOUT 300)
+set_tests_properties(python.submit_and_plot PROPERTIES LABELS client TIMEOUT 300)

@@ -9,7 +9,7 @@ scripts/install-deps.sh
 scripts/build.sh release
 ctest --preset release -j 2
 cmake --preset asan >/dev/null
-unit_tests=()
+unit_tests=(ldem_bench)  # for bench_smoke, labelled unit too
 for t in $(cd tests && find core -name '*_test.cpp' | sort); do
   t=${t%.cpp}
   unit_tests+=("${t//\//_}")

@@ -668,10 +668,12 @@ Status write_damage(hid_t file, const DamageRecord& d) {
       write_dataset(g, "fracture_energy", d.fracture_energy.data(), {n}, "J/m^2", kStore));
   LDEM_WRITER_RETURN_IF_ERROR(
       write_dataset(g, "fracture_area", d.fracture_area.data(), {n}, "m^2", kStore));
-  LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "peak_strain", d.peak_strain.data(), {n}, "1", kStore));
+  LDEM_WRITER_RETURN_IF_ERROR(
+      write_dataset(g, "peak_strain", d.peak_strain.data(), {n}, "1", kStore));
   LDEM_WRITER_RETURN_IF_ERROR(
       write_dataset(g, "rupture_strain", d.rupture_strain.data(), {n}, "1", kStore));
-  LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "max_strain", d.max_strain.data(), {n}, "1", kStore));
+  LDEM_WRITER_RETURN_IF_ERROR(
+      write_dataset(g, "max_strain", d.max_strain.data(), {n}, "1", kStore));
   LDEM_WRITER_RETURN_IF_ERROR(
       write_dataset(g, "stiffness_ratio", d.stiffness_ratio.data(), {n}, "1", kStore));
   LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "broken", d.broken.data(), {n}, "1", kStore));

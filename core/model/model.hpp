@@ -51,8 +51,8 @@ struct DomainModel {
 /// A material's bar damage (SPEC 2.3): Hillerborg's bilinear law with a
 /// per-bar specific fracture energy G_f from a correlated Weibull field.
 struct DamageModel {
-  double mean_fracture_energy = 0;  // N/m: mu_Gf
-  double fracture_energy_cv = 0;    // CV_Gf
+  double mean_fracture_energy = 0;   // N/m: mu_Gf
+  double fracture_energy_cv = 0;     // CV_Gf
   double characteristic_length = 0;  // m: d_eq (given, or Eq. 12 from eps_p)
   Vec3 correlation_length;           // m: L_cx, L_cy, L_cz
   std::uint64_t seed = 0;

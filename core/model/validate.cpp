@@ -901,7 +901,8 @@ class Validator {
       } else if (!is_identifier(st.name(), true)) {
         add(path + ".name", "must match [A-Za-z0-9_.-]+, got " + quoted(st.name()));
       } else if (const auto [it, fresh] = names.emplace(st.name(), i); !fresh) {
-        add(path + ".name", "duplicates " + at("stages", it->second) + ".name " + quoted(st.name()));
+        add(path + ".name",
+            "duplicates " + at("stages", it->second) + ".name " + quoted(st.name()));
       }
       const bool ok = positive(path + ".duration", st.duration());
       const double duration = ok ? st.duration() : 0;
@@ -921,8 +922,8 @@ class Validator {
       ExcitationModel e;
       e.stage = stage;
       e.active_from = window.start_time;
-      e.active_until = s_.stages_size() > 0 ? window.end_time
-                                            : std::numeric_limits<double>::infinity();
+      e.active_until =
+          s_.stages_size() > 0 ? window.end_time : std::numeric_limits<double>::infinity();
       e.name = x.name();
       e.amplitude = x.amplitude();
       finite_value(path + ".amplitude", x.amplitude());
@@ -948,8 +949,8 @@ class Validator {
           if (s_.stages_size() > 0) {
             // Stage times are relative; a staged node is released at its stage's end at the latest.
             const double stage_length = window.end_time - window.start_time;
-            t.release_time = window.start_time + std::min(t.release_time.value_or(stage_length),
-                                                          stage_length);
+            t.release_time =
+                window.start_time + std::min(t.release_time.value_or(stage_length), stage_length);
           }
           e.target = t;
           break;
@@ -1241,11 +1242,13 @@ class Validator {
       const DamageModel& d = *m.damage;
       const BarDamageConstants c =
           bar_damage_constants(m, d.characteristic_length, model_.domain.cell_size);
-      const WeibullParameters w = weibull_from_mean_cv(d.mean_fracture_energy, d.fracture_energy_cv);
+      const WeibullParameters w =
+          weibull_from_mean_cv(d.mean_fracture_energy, d.fracture_energy_cv);
       ModelReport::Damage r;
       r.material = m.name;
       r.characteristic_length = d.characteristic_length;
-      r.peak_strain = std::sqrt(d.mean_fracture_energy / (m.young_modulus * d.characteristic_length));
+      r.peak_strain =
+          std::sqrt(d.mean_fracture_energy / (m.young_modulus * d.characteristic_length));
       r.rupture_strain_longitudinal = r.peak_strain * c.rupture_factor_longitudinal;
       r.rupture_strain_diagonal = r.peak_strain * c.rupture_factor_diagonal;
       r.area_ratio_longitudinal = c.area_ratio_longitudinal;
@@ -1341,7 +1344,7 @@ class Validator {
   std::vector<FieldViolation> violations_;
   bool domain_ok_ = false;
   bool end_time_ok_ = false;
-  double stages_total_ = 0;                  // s: the sum of the stages' durations
+  double stages_total_ = 0;                    // s: the sum of the stages' durations
   std::vector<std::string> excitation_paths_;  // field path of each model_.excitations entry
   std::map<std::string, std::uint16_t> material_index_;
 };

@@ -74,17 +74,17 @@ struct RunInfo {
 /// damageable material, ordered by family, then start slot. Bar directions
 /// and lengths follow from the family (docs/results.md).
 struct DamageRecord {
-  std::vector<std::uint8_t> family;          // BarFamily
-  std::vector<std::uint32_t> start_node;     // (i, j, k) of the start node, 3 per bar
-  std::vector<double> midpoint;              // m, 3 per bar
-  std::vector<double> fracture_energy;       // N/m: G_f realised by the bar
-  std::vector<double> fracture_area;         // m^2: A* times the bar's share (boundary bars)
+  std::vector<std::uint8_t> family;                 // BarFamily
+  std::vector<std::uint32_t> start_node;            // (i, j, k) of the start node, 3 per bar
+  std::vector<double> midpoint;                     // m, 3 per bar
+  std::vector<double> fracture_energy;              // N/m: G_f realised by the bar
+  std::vector<double> fracture_area;                // m^2: A* times the bar's share (boundary bars)
   std::vector<double> peak_strain, rupture_strain;  // eps_p, eps_r
-  std::vector<double> max_strain;            // kappa: the largest tensile strain reached
-  std::vector<double> stiffness_ratio;       // E_secant / E_intact: the damage index
-  std::vector<std::uint8_t> broken;          // 1 once kappa >= eps_r
-  std::vector<double> break_time;            // s; NaN for bars that did not break
-  double dissipated = 0;                     // J: sum of the bars' fracture energy so far
+  std::vector<double> max_strain;                   // kappa: the largest tensile strain reached
+  std::vector<double> stiffness_ratio;              // E_secant / E_intact: the damage index
+  std::vector<std::uint8_t> broken;                 // 1 once kappa >= eps_r
+  std::vector<double> break_time;                   // s; NaN for bars that did not break
+  double dissipated = 0;                            // J: sum of the bars' fracture energy so far
   bool empty() const { return family.empty(); }
 };
 

@@ -40,12 +40,11 @@ Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::st
     writer = std::move(w).value();
   }
 
-  EnergyRecorder energy(model.outputs.energy_interval,
-                        [&observer](const EnergySeries& s, std::size_t i) {
-                          observer.on_energy({s.time[i], s.kinetic[i], s.elastic[i], s.damping[i],
-                                              s.absorbed[i], s.external_work[i], s.residual[i],
-                                              s.fracture[i]});
-                        });
+  EnergyRecorder energy(
+      model.outputs.energy_interval, [&observer](const EnergySeries& s, std::size_t i) {
+        observer.on_energy({s.time[i], s.kinetic[i], s.elastic[i], s.damping[i], s.absorbed[i],
+                            s.external_work[i], s.residual[i], s.fracture[i]});
+      });
   ProbeRecorder probes(model, sim.lattice());
   SnapshotRecorder snapshots(
       model.outputs.snapshot_times, sim.dt(), steps,

@@ -148,7 +148,9 @@ void add_completion_command(CLI::App& app, const GlobalOptions& /*global*/, int&
       ->required()
       ->check(CLI::IsMember({"bash"}));
   CLI::App* root = &app;
-  cmd->callback([root, &exit_code] {
+  // `shell` rides in the callback so that the string CLI11 parses into
+  // lives as long as the command tree.
+  cmd->callback([root, shell, &exit_code] {
     std::fputs(bash_script(*root).c_str(), stdout);
     exit_code = kExitOk;
   });

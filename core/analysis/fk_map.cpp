@@ -43,6 +43,20 @@ void resample(std::span<const double> x, const double* y, std::size_t stride, st
   }
 }
 
+/// The smallest length >= n whose only prime factors are 2, 3 and 5, so
+/// that the FFT runs in O(n log n): Eigen's kissfft handles a large prime
+/// factor by a plain DFT (a run of 7143 steps, 19 x 47 x 8 samples, spent
+/// more time in the f-k map than in the solver).
+std::size_t fft_friendly_length(std::size_t n) {
+  for (std::size_t m = n;; ++m) {
+    std::size_t r = m;
+    for (std::size_t p : {2, 3, 5}) {
+      while (r % p == 0) r /= p;
+    }
+    if (r == 1) return m;
+  }
+}
+
 /// The largest bin with f > 0 for which `accept(m, r)` holds.
 template <typename Accept>
 FkPeak largest(const FkMap& map, Accept accept) {
@@ -116,8 +130,10 @@ Result<FkMap> fk_map(const std::string& line, std::span<const double> time,
   }
 
   // u_z on uniform grids: first along the line at each sample, then in time at
-  // each point. grid[i * points + j] is time i, point j.
-  std::vector<double> along(n * points), grid(n * points);
+  // each point, on nt >= n instants over the same span (nt FFT-friendly).
+  // grid[i * points + j] is time i, point j.
+  const std::size_t nt = fft_friendly_length(n);
+  std::vector<double> along(n * points), grid(nt * points);
   std::vector<double> row(points);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < points; ++j) {
@@ -126,19 +142,19 @@ Result<FkMap> fk_map(const std::string& line, std::span<const double> time,
     resample(s, row.data(), 1, points, &along[i * points], 1);
   }
   for (std::size_t j = 0; j < points; ++j) {
-    resample(time, &along[j], points, n, &grid[j], points);
+    resample(time, &along[j], points, nt, &grid[j], points);
   }
 
   FkMap map;
   map.line = line;
-  map.samples = n;
+  map.samples = nt;
   map.points = points;
   map.theory = theory;
-  map.time_step = (time.back() - time.front()) / double(n - 1);
+  map.time_step = (time.back() - time.front()) / double(nt - 1);
   map.spacing = (s.back() - s.front()) / double(points - 1);
-  map.frequency_step = 1.0 / (double(n) * map.time_step);
+  map.frequency_step = 1.0 / (double(nt) * map.time_step);
   map.wavenumber_step = 1.0 / (double(points) * map.spacing);
-  const std::size_t nf = n / 2 + 1;
+  const std::size_t nf = nt / 2 + 1;
   for (std::size_t m = 0; m < nf; ++m) {
     map.frequency.push_back(double(m) * map.frequency_step);
   }
@@ -151,9 +167,9 @@ Result<FkMap> fk_map(const std::string& line, std::span<const double> time,
   // Over time at every point: U_j(f_m) = sum_i u(t_i, s_j) exp(-2 pi i f_m t_i).
   Eigen::FFT<double> fft;
   std::vector<std::vector<std::complex<double>>> spectra(points);
-  std::vector<double> history(n);
+  std::vector<double> history(nt);
   for (std::size_t j = 0; j < points; ++j) {
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < nt; ++i) {
       history[i] = grid[i * points + j];
     }
     fft.fwd(spectra[j], history);
@@ -163,14 +179,14 @@ Result<FkMap> fk_map(const std::string& line, std::span<const double> time,
   // inverse transform is that sum divided by its length.
   map.amplitude.assign(nf * points, 0.0);
   std::vector<std::complex<double>> across(points), transformed;
-  const double scale = 1.0 / double(n);  // (points * inverse) / (n * points)
+  const double scale = 1.0 / double(nt);  // (points * inverse) / (nt * points)
   for (std::size_t m = 0; m < nf; ++m) {
     for (std::size_t j = 0; j < points; ++j) {
       across[j] = spectra[j][m];
     }
     fft.inv(transformed, across);
     // The one-sided spectrum doubles every frequency but 0 and Nyquist.
-    const double fold = (m == 0 || (n % 2 == 0 && m == n / 2)) ? 1.0 : 2.0;
+    const double fold = (m == 0 || (nt % 2 == 0 && m == nt / 2)) ? 1.0 : 2.0;
     for (std::size_t r = 0; r < points; ++r) {
       const std::ptrdiff_t q =
           (std::ptrdiff_t(r) - half + std::ptrdiff_t(points)) % std::ptrdiff_t(points);

@@ -44,7 +44,7 @@ struct FkMap {
   double wavenumber_step = 0;      // 1/m: 1 / (P ds)
   double time_step = 0;            // s: dt of the uniform time grid
   double spacing = 0;              // m: ds of the uniform grid along the line
-  std::size_t samples = 0;         // n
+  std::size_t samples = 0;         // n: the recorded samples, rounded up to 2^a 3^b 5^c
   std::size_t points = 0;          // P, after merging points recorded at the same node
   FkTheory theory;
   FkPeak peak;  // the largest bin with f > 0

@@ -1,6 +1,6 @@
 # ldem_bench: prints speed and memory figures; never a test that fails on time.
-add_executable(ldem_bench ldem_bench.cpp)
-target_link_libraries(ldem_bench PRIVATE ldem_core)
+add_executable(ldem_bench ldem_bench.cpp reference_kernel.cpp)
+target_link_libraries(ldem_bench PRIVATE ldem_core OpenMP::OpenMP_CXX)
 target_compile_definitions(ldem_bench PRIVATE LDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The smoke run on a tiny lattice, so that the benchmark never rots (no timing is checked).
 add_test(NAME bench_smoke COMMAND ldem_bench --quick --json)

@@ -24,7 +24,9 @@
 #include <vector>
 
 #include "io/scenario_file.hpp"
+#include "lattice/absorbing_layer.hpp"
 #include "model/validate.hpp"
+#include "reference_kernel.hpp"
 #include "run/run.hpp"
 #include "solver/simulation.hpp"
 #include "solver/stable_step.hpp"
@@ -61,6 +63,9 @@ Model sim1_like(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz, bool linea
   m.faces = {BoundaryKind::Symmetry, BoundaryKind::Absorbing, BoundaryKind::Symmetry,
              BoundaryKind::Symmetry, BoundaryKind::Absorbing, BoundaryKind::Free};
   m.geometry = linear ? ldem::Geometry::Linearised : ldem::Geometry::Nonlinear;
+  // Simulation 1's default absorbing layer in front of the absorbing faces,
+  // as a validated Simulation 1 has.
+  m.absorbing_layer = ldem::default_absorbing_layer(m.materials[0], 50);
   m.excitations.push_back(
       {"source", 0.002, ldem::TimeFunction(ldem::SineBurst{50, 0.02, 0.12}),
        ldem::PrescribedDisplacementTarget{{0.25, 0.25, nz * 0.5 - 0.25}, ldem::Axis::Z, 0.12}});
@@ -70,6 +75,24 @@ Model sim1_like(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz, bool linea
   m.report.dt =
       0.9 * 0.6 * 0.5 / std::sqrt(0.33e9 / 1750);  // below the limit; speed does not depend on it
   return m;
+}
+
+void print_kernel_record(const Case& c, std::uint64_t nodes, std::uint64_t bars,
+                         double seconds_per_step, double resident_bytes) {
+  std::printf(
+      "{\"lattice\": \"%s\", \"variant\": \"%s\", \"threads\": %d, \"nodes\": %llu, \"bars\": "
+      "%llu, \"steps\": %d, \"seconds_per_step\": %.6g, \"bar_updates_per_second\": %.6g, "
+      "\"bytes_per_node\": %.1f}\n",
+      c.lattice.c_str(), c.variant.c_str(), c.threads, static_cast<unsigned long long>(nodes),
+      static_cast<unsigned long long>(bars), c.steps * 5, seconds_per_step,
+      double(bars) / seconds_per_step, resident_bytes / double(nodes));
+}
+
+// The hand-tuned anchor on the same cells (reference_kernel.hpp).
+void run_reference_case(const Case& c) {
+  const ldem::bench::ReferenceTiming t =
+      ldem::bench::time_reference_kernel(c.nx, c.ny, c.nz, c.threads, c.steps);
+  print_kernel_record(c, t.nodes, t.bars, t.seconds_per_step, t.resident_bytes);
 }
 
 // Times the step loop: median seconds per step over repetitions.
@@ -95,15 +118,8 @@ void run_kernel_case(const Case& c) {
     per_step.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / c.steps);
   }
   std::sort(per_step.begin(), per_step.end());
-  const double median = per_step[per_step.size() / 2];
-  std::printf(
-      "{\"lattice\": \"%s\", \"variant\": \"%s\", \"threads\": %d, \"nodes\": %llu, \"bars\": "
-      "%llu, \"steps\": %d, \"seconds_per_step\": %.6g, \"bar_updates_per_second\": %.6g, "
-      "\"bytes_per_node\": %.1f}\n",
-      c.lattice.c_str(), c.variant.c_str(), c.threads,
-      static_cast<unsigned long long>(m.report.nodes),
-      static_cast<unsigned long long>(m.report.bars), c.steps * 5, median,
-      double(m.report.bars) / median, peak_rss_bytes() / double(m.report.nodes));
+  print_kernel_record(c, m.report.nodes, m.report.bars, per_step[per_step.size() / 2],
+                      peak_rss_bytes());
 }
 
 // Simulation 1 end to end: load, validate, run, write the result file.
@@ -139,6 +155,65 @@ void run_e2e_case(const Case& c) {
       static_cast<unsigned long long>(out->info.steps), total, validate_s,
       double(out->info.steps) * double(model->report.bars) / total,
       peak_rss_bytes() / double(model->report.nodes));
+}
+
+// The value of `key` in one of our own flat JSON records ("" / NaN if absent).
+std::string text_field(const std::string& record, const std::string& key) {
+  const std::string tag = "\"" + key + "\": \"";
+  const std::size_t at = record.find(tag);
+  if (at == std::string::npos) return {};
+  const std::size_t begin = at + tag.size();
+  return record.substr(begin, record.find('"', begin) - begin);
+}
+double number_field(const std::string& record, const std::string& key) {
+  const std::string tag = "\"" + key + "\": ";
+  const std::size_t at = record.find(tag);
+  return at == std::string::npos ? std::nan("")
+                                 : std::strtod(record.c_str() + at + tag.size(), nullptr);
+}
+
+// Figures that relate two measurements of one run: each kernel's speed as a
+// ratio to the reference kernel on the same lattice and thread count, and
+// the share of the end-to-end time spent outside the kernel (wall time less
+// steps x the elastic kernel's seconds per step on Simulation 1's lattice).
+std::vector<std::string> derived_records(const std::vector<std::string>& records) {
+  auto find = [&](const std::string& lattice, const std::string& variant, double threads) {
+    for (const std::string& r : records) {
+      if (text_field(r, "lattice") == lattice && text_field(r, "variant") == variant &&
+          number_field(r, "threads") == threads)
+        return &r;
+    }
+    return static_cast<const std::string*>(nullptr);
+  };
+  std::vector<std::string> out;
+  char line[512];
+  for (const std::string& r : records) {
+    const std::string lattice = text_field(r, "lattice"), variant = text_field(r, "variant");
+    const double threads = number_field(r, "threads");
+    if (variant == "reference-nonlinear") continue;
+    if (variant.rfind("e2e", 0) == 0) {
+      const std::string* kernel = find(lattice, "elastic-nonlinear", threads);
+      if (!kernel) continue;
+      const double inside = number_field(r, "steps") * number_field(*kernel, "seconds_per_step");
+      std::snprintf(line, sizeof line,
+                    "{\"lattice\": \"%s\", \"variant\": \"%s\", \"threads\": %g, "
+                    "\"share_outside_kernel\": %.3f}",
+                    lattice.c_str(), variant.c_str(), threads,
+                    1.0 - inside / number_field(r, "wall_seconds"));
+      out.emplace_back(line);
+      continue;
+    }
+    const std::string* reference = find(lattice, "reference-nonlinear", threads);
+    if (!reference) continue;
+    std::snprintf(line, sizeof line,
+                  "{\"lattice\": \"%s\", \"variant\": \"%s\", \"threads\": %g, "
+                  "\"ratio_to_reference\": %.3f}",
+                  lattice.c_str(), variant.c_str(), threads,
+                  number_field(r, "bar_updates_per_second") /
+                      number_field(*reference, "bar_updates_per_second"));
+    out.emplace_back(line);
+  }
+  return out;
 }
 
 std::string run_child(const char* self, const Case& c) {
@@ -178,15 +253,19 @@ int main(int argc, char** argv) {
     c.steps = std::atoi(argv[6]);
     if (c.variant.rfind("e2e", 0) == 0) {
       run_e2e_case(c);
+    } else if (c.variant == "reference-nonlinear") {
+      run_reference_case(c);
     } else {
       run_kernel_case(c);
     }
     return 0;
   }
   bool json = false, quick = false;
+  std::string filter;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--json") == 0) json = true;
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+    if (std::strcmp(argv[i], "--filter") == 0 && i + 1 < argc) filter = argv[++i];
   }
   std::vector<Case> cases;
   const int procs = int(sysconf(_SC_NPROCESSORS_ONLN));
@@ -194,11 +273,11 @@ int main(int argc, char** argv) {
   if (procs > 1) thread_counts.push_back(2);
   if (quick) {
     for (int t : thread_counts) {
-      for (const char* v : {"elastic-nonlinear", "damage"})
+      for (const char* v : {"reference-nonlinear", "elastic-nonlinear", "damage"})
         cases.push_back({"tiny", 20, 4, 10, v, t, 5});
     }
   } else {
-    for (const char* v : {"elastic-nonlinear", "elastic-linear", "damage"}) {
+    for (const char* v : {"reference-nonlinear", "elastic-nonlinear", "elastic-linear", "damage"}) {
       for (int t : thread_counts) {
         cases.push_back({"sim1", 240, 5, 48, v, t, 20});
         cases.push_back({"sim1x10", 240, 50, 48, v, t, 3});
@@ -215,6 +294,8 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> records;
   for (const Case& c : cases) {
+    if (!filter.empty() && (c.lattice + "/" + c.variant).find(filter) == std::string::npos)
+      continue;
     const std::string r = run_child(argv[0], c);
     if (r.empty()) {
       std::fprintf(stderr, "case %s %s failed\n", c.lattice.c_str(), c.variant.c_str());
@@ -223,6 +304,10 @@ int main(int argc, char** argv) {
     records.push_back(r);
     if (!json) std::printf("%s\n", r.c_str());
     std::fflush(stdout);
+  }
+  for (const std::string& r : derived_records(records)) {
+    records.push_back(r);
+    if (!json) std::printf("%s\n", r.c_str());
   }
   if (json) {
     std::printf("[\n");

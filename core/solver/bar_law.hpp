@@ -31,6 +31,19 @@ inline double softening_dissipation_slope(double eps_p, double eps_r) {
   return 0.5 * eps_p * eps_r / (eps_r - eps_p);
 }
 
+/// secant_ratio() and softening_dissipation_slope() from one division, for
+/// the damage update's per-bar loop (divisions bound it). The slope is
+/// finite wherever kappa > eps_p, the only place dissipated_ratio() uses it.
+struct SofteningTerms {
+  double secant_ratio, slope;
+};
+inline SofteningTerms softening_terms(double kappa, double eps_p, double eps_r) {
+  const double inverse = 1.0 / (kappa * (eps_r - eps_p));
+  const double softening = eps_p * (eps_r - kappa) * inverse;
+  const bool elastic = kappa <= eps_p, broken = kappa >= eps_r;
+  return {elastic ? 1.0 : (broken ? 0.0 : softening), 0.5 * eps_p * eps_r * kappa * inverse};
+}
+
 /// dissipated_ratio() below with its slope already computed (the damage
 /// update evaluates it twice a bar with one division).
 inline double dissipated_ratio(double kappa, double eps_p, double eps_r, double slope) {

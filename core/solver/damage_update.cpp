@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -20,9 +21,10 @@ double bar_length(const Lattice& lattice, int family) {
 }
 
 // One row of a family: new kappa and tension ratio per bar, the bars that
-// broke appended to `found`; returns the energy dissipated (J).
+// broke appended to `found`; returns the energy dissipated (J). `before_row`
+// is scratch for the row's old kappa.
 template <bool kNL>
-double update_row(const Lattice& lat, int family, long r, State& state, float* fresh,
+double update_row(const Lattice& lat, int family, long r, State& state, float* before_row,
                   std::vector<BarBreak>& found) {
   const LatticeGrid& g = lat.grid;
   const NodeState& from = family_starts_at_corner(family) ? state.corners : state.centres;
@@ -31,14 +33,16 @@ double update_row(const Lattice& lat, int family, long r, State& state, float* f
   const double l0 = bar_length(lat, family);
   const FamilyRow row = family_row(g, family, r);
   const std::size_t s0 = row.start, e0 = row.end, n = row.count;
-  // Restrict: the loop writes only kappa, ratio and fresh, which alias
+  // Restrict: the loop writes only kappa, ratio and before_row, which alias
   // nothing it reads, so it vectorises without runtime alias checks.
+  // Per bar one square root and two divisions (the strain; the secant ratio
+  // with the dissipation slope): those bound the loop.
   const float* __restrict k_bar = lat.stiffness[family].data() + s0;
   const float* __restrict peak = lat.peak_strain[family].data() + s0;
   const float* __restrict rupture = lat.rupture_strain[family].data() + s0;
   float* __restrict kappa = state.damage.max_strain[family].data() + s0;
   float* __restrict ratio = state.damage.tension_ratio[family].data() + s0;
-  float* __restrict fresh_row = fresh;
+  float* __restrict old_kappa = before_row;
   const double* __restrict ax = from.u[0].data() + s0;
   const double* __restrict ay = from.u[1].data() + s0;
   const double* __restrict az = from.u[2].data() + s0;
@@ -46,7 +50,8 @@ double update_row(const Lattice& lat, int family, long r, State& state, float* f
   const double* __restrict by = to.u[1].data() + e0;
   const double* __restrict bz = to.u[2].data() + e0;
   double sum = 0.0;
-#pragma omp simd reduction(+ : sum)
+  int broke = 0;
+#pragma omp simd reduction(+ : sum) reduction(| : broke)
   for (std::size_t i = 0; i < n; ++i) {
     const double strain =
         bar_strain<kNL>(x.x, x.y, x.z, l0, bx[i] - ax[i], by[i] - ay[i], bz[i] - az[i]);
@@ -55,15 +60,16 @@ double update_row(const Lattice& lat, int family, long r, State& state, float* f
     const double after = reached;
     const double ep = peak[i], er = rupture[i];
     kappa[i] = reached;
-    ratio[i] = static_cast<float>(secant_ratio(after, ep, er));
-    const double slope = softening_dissipation_slope(ep, er);
+    const SofteningTerms t = softening_terms(after, ep, er);
+    ratio[i] = static_cast<float>(t.secant_ratio);
     sum += double(k_bar[i]) *
-           (dissipated_ratio(after, ep, er, slope) - dissipated_ratio(before, ep, er, slope));
-    // 1 where the bar broke in this step (a float, so that the loop vectorises).
-    fresh_row[i] = (before < er) & (after >= er) ? 1.0f : 0.0f;
+           (dissipated_ratio(after, ep, er, t.slope) - dissipated_ratio(before, ep, er, t.slope));
+    old_kappa[i] = static_cast<float>(before);
+    broke |= (before < er) & (after >= er);
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (fresh[i] != 0) {
+  // The bars that broke in this step, found again only in the rare row that has one.
+  for (std::size_t i = 0; broke && i < n; ++i) {
+    if (old_kappa[i] < rupture[i] && kappa[i] >= rupture[i]) {
       found.push_back(
           {static_cast<std::uint8_t>(family), static_cast<std::uint32_t>(s0 + i), state.step});
     }
@@ -98,17 +104,24 @@ double update_damage(const Lattice& lattice, State& state, Geometry geometry) {
   const bool nonlinear = geometry == Geometry::Nonlinear;
 #pragma omp parallel
   {
-    std::vector<float> fresh(g.row_stride);
+    std::vector<float> before(g.row_stride);
     const int t = omp_get_thread_num();
-    for (int f = 0; f < kBarFamilyCount; ++f) {
-      const long rows = family_row_count(g, f);
-      std::vector<BarBreak>& mine = found[std::size_t(f) * threads + t];
-#pragma omp for schedule(static) nowait
-      for (long r = 0; r < rows; ++r) {
-        sums[f][r] = nonlinear ? update_row<true>(lattice, f, r, state, fresh.data(), mine)
-                               : update_row<false>(lattice, f, r, state, fresh.data(), mine);
+    // Row by row of start nodes, every family that starts there (three at a
+    // corner row, eleven at a centre row): the displacement rows a start row
+    // reaches stay in cache across its families.
+    auto families_from_row = [&](int first, int last, long r) {
+      for (int f = first; f <= last; ++f) {
+        std::vector<BarBreak>& mine = found[std::size_t(f) * threads + t];
+        sums[f][r] = nonlinear ? update_row<true>(lattice, f, r, state, before.data(), mine)
+                               : update_row<false>(lattice, f, r, state, before.data(), mine);
       }
-    }
+    };
+    const long corner_rows = family_row_count(g, kEdgeX),
+               centre_rows = family_row_count(g, kCentreX);
+#pragma omp for schedule(static) nowait
+    for (long r = 0; r < corner_rows; ++r) families_from_row(kEdgeX, kEdgeZ, r);
+#pragma omp for schedule(static) nowait
+    for (long r = 0; r < centre_rows; ++r) families_from_row(kEdgeZ + 1, kBarFamilyCount - 1, r);
   }
   double dissipated = 0.0;
   for (const std::vector<double>& family_sums : sums) {

@@ -139,5 +139,21 @@ TEST(BarLaw, BrokenBarDissipatesGfTimesFractureArea) {
   EXPECT_NEAR(c.area_ratio_diagonal, 0.350, 0.0005);
 }
 
+// The damage update's one-division form against the two closed forms, over
+// the elastic, softening and broken ranges (softening: ~1e-16 relative).
+TEST(BarLaw, SofteningTermsFromOneDivisionMatchTheClosedForms) {
+  const double ep = 1.5e-4, er = 1.38e-3;
+  for (double kappa : {0.0, 0.5 * ep, ep, 1.01 * ep, 3e-4, 7e-4, 0.999 * er, er, 2 * er}) {
+    const SofteningTerms t = softening_terms(kappa, ep, er);
+    EXPECT_NEAR(t.secant_ratio, secant_ratio(kappa, ep, er), 1e-15) << kappa;
+    if (kappa > ep) {
+      EXPECT_NEAR(t.slope / softening_dissipation_slope(ep, er), 1.0, 1e-14) << kappa;
+      EXPECT_NEAR(dissipated_ratio(kappa, ep, er, t.slope), dissipated_ratio(kappa, ep, er),
+                  1e-14 * ep * er)
+          << kappa;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ldem

@@ -251,17 +251,19 @@ void gather_centre_row(const Lattice& lat, const RowAccess& rows, long j, long k
 }
 
 // v^{n+1/2} = a v + b F, u^{n+1} = u + dt v^{n+1/2}; returns sum c dt vbar^2
-// of the material's c and, with kLayer, of the absorbing layer's c.
+// of the material's c and, with kLayer, of the absorbing layer's c. Row r's
+// DOFs with coefficients of their own (dashpots) are redone after the sweep,
+// from their old velocities kept in `own_v_old`, and their share of the sums
+// corrected.
 template <bool kLayer>
-StepDissipation update_row(std::size_t n, std::size_t offset, const NodeCoefficients& c,
-                           NodeState& s, double dt, const double* __restrict fx,
-                           const double* __restrict fy, const double* __restrict fz) {
-  const double* __restrict ax = c.a[0].data() + offset;
-  const double* __restrict ay = c.a[1].data() + offset;
-  const double* __restrict az = c.a[2].data() + offset;
-  const double* __restrict bx = c.b[0].data() + offset;
-  const double* __restrict by = c.b[1].data() + offset;
-  const double* __restrict bz = c.b[2].data() + offset;
+StepDissipation update_row(std::size_t n, std::size_t r, std::size_t row_stride,
+                           const NodeCoefficients& c, NodeState& s, double dt,
+                           double* __restrict fx, double* __restrict fy, double* __restrict fz,
+                           std::vector<double>& own_v_old) {
+  const std::size_t offset = r * row_stride + 1;
+  const double* __restrict a = c.a.data() + offset;
+  const double* __restrict b = c.b.data() + offset;
+  const std::uint8_t* __restrict held = c.held.data() + offset;
   const double* __restrict cdt = c.damping_dt.data() + offset;
   const double* __restrict ldt = kLayer ? c.layer_damping_dt.data() + offset : nullptr;
   double* __restrict vx = s.v[0].data() + offset;
@@ -273,12 +275,20 @@ StepDissipation update_row(std::size_t n, std::size_t offset, const NodeCoeffici
   double* __restrict nx = s.u_next[0].data() + offset;
   double* __restrict ny = s.u_next[1].data() + offset;
   double* __restrict nz = s.u_next[2].data() + offset;
+  double* v[3] = {vx, vy, vz};
+  double* f[3] = {fx, fy, fz};
+  const std::size_t own_begin = c.own_row_begin[r], own_end = c.own_row_begin[r + 1];
+  own_v_old.resize(own_end - own_begin);
+  for (std::size_t e = own_begin; e < own_end; ++e) {
+    own_v_old[e - own_begin] = v[c.own[e].axis][c.own[e].slot - offset];
+  }
   double dissipated = 0.0, absorbed = 0.0;
 #pragma omp simd reduction(+ : dissipated, absorbed)
   for (std::size_t i = 0; i < n; ++i) {
-    const double wx = ax[i] * vx[i] + bx[i] * fx[i];
-    const double wy = ay[i] * vy[i] + by[i] * fy[i];
-    const double wz = az[i] * vz[i] + bz[i] * fz[i];
+    const unsigned h = held[i];
+    const double wx = (h & 1u) ? 0.0 : a[i] * vx[i] + b[i] * fx[i];
+    const double wy = (h & 2u) ? 0.0 : a[i] * vy[i] + b[i] * fy[i];
+    const double wz = (h & 4u) ? 0.0 : a[i] * vz[i] + b[i] * fz[i];
     const double mx = 0.5 * (vx[i] + wx), my = 0.5 * (vy[i] + wy), mz = 0.5 * (vz[i] + wz);
     const double vbar2 = mx * mx + my * my + mz * mz;
     dissipated += cdt[i] * vbar2;
@@ -290,14 +300,29 @@ StepDissipation update_row(std::size_t n, std::size_t offset, const NodeCoeffici
     ny[i] = uy[i] + dt * wy;
     nz[i] = uz[i] + dt * wz;
   }
+  double* next[3] = {nx, ny, nz};
+  const double* u[3] = {ux, uy, uz};
+  for (std::size_t e = own_begin; e < own_end; ++e) {
+    const NodeCoefficients::DofCoefficients& d = c.own[e];
+    const std::size_t i = d.slot - offset;
+    const double v_old = own_v_old[e - own_begin];
+    const double swept = v[d.axis][i];
+    const double w = d.a * v_old + d.b * f[d.axis][i];
+    v[d.axis][i] = w;
+    next[d.axis][i] = u[d.axis][i] + dt * w;
+    const double change = 0.25 * ((v_old + w) * (v_old + w) - (v_old + swept) * (v_old + swept));
+    dissipated += cdt[i] * change;
+    if constexpr (kLayer) absorbed += ldt[i] * change;
+  }
   return {dissipated, absorbed};
 }
 
-StepDissipation update_any_row(std::size_t n, std::size_t offset, const NodeCoefficients& c,
-                               NodeState& s, double dt, const double* fx, const double* fy,
-                               const double* fz) {
-  return c.layer_damping_dt.empty() ? update_row<false>(n, offset, c, s, dt, fx, fy, fz)
-                                    : update_row<true>(n, offset, c, s, dt, fx, fy, fz);
+StepDissipation update_any_row(std::size_t n, std::size_t r, std::size_t row_stride,
+                               const NodeCoefficients& c, NodeState& s, double dt, double* fx,
+                               double* fy, double* fz, std::vector<double>& own_v_old) {
+  return c.layer_damping_dt.empty()
+             ? update_row<false>(n, r, row_stride, c, s, dt, fx, fy, fz, own_v_old)
+             : update_row<true>(n, r, row_stride, c, s, dt, fx, fy, fz, own_v_old);
 }
 
 // Runs `per_row(kind, j, k, row_offset, fx, fy, fz)` over every row of both
@@ -343,11 +368,13 @@ StepDissipation integrate_step_impl(const Lattice& lat, const NodeCoefficients& 
   std::vector<StepDissipation> corner_sums(g.corner_rows()), centre_sums(g.centre_rows());
   for_each_row(g, [&](NodeKind kind, long j, long k, long r, double* fx, double* fy, double* fz) {
     gather_row<kNL, kDmg>(lat, rows, kind, j, k, fx, fy, fz);
-    const std::size_t offset = std::size_t(r) * g.row_stride + 1;
+    thread_local std::vector<double> own_v_old;  // scratch of update_row
     if (kind == NodeKind::Corner) {
-      corner_sums[r] = update_any_row(g.nx + 1, offset, cc, state.corners, dt, fx, fy, fz);
+      corner_sums[r] = update_any_row(g.nx + 1, std::size_t(r), g.row_stride, cc, state.corners, dt,
+                                      fx, fy, fz, own_v_old);
     } else {
-      centre_sums[r] = update_any_row(g.nx, offset, zc, state.centres, dt, fx, fy, fz);
+      centre_sums[r] = update_any_row(g.nx, std::size_t(r), g.row_stride, zc, state.centres, dt, fx,
+                                      fy, fz, own_v_old);
     }
   });
   StepDissipation total;

@@ -9,7 +9,10 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "lattice/bar_strength.hpp"
 #include "solver/damage_update.hpp"
@@ -18,33 +21,45 @@
 namespace ldem {
 namespace {
 
-void set_up_coefficients(const NodeTable& table, const std::vector<Dashpot>& dashpots, double dt,
-                         NodeCoefficients& c) {
+void set_up_coefficients(const NodeTable& table, const LatticeGrid& grid,
+                         const std::vector<Dashpot>& dashpots, double dt, NodeCoefficients& c) {
   const std::size_t slots = table.mass.size();
-  c.damping_dt.assign(slots, 0.0);
   const bool layer = !table.layer_damping.empty();
-  c.layer_damping_dt.assign(layer ? slots : 0, 0.0);
-  auto layer_damping = [&](std::size_t s) { return layer ? table.layer_damping[s] : 0.0; };
-  for (int a = 0; a < 3; ++a) {
-    c.a[a].assign(slots, 0.0);
-    c.b[a].assign(slots, 0.0);
-  }
-  auto set = [&](std::size_t s, int axis, double damping) {
-    const double m = table.mass[s];
-    if (m <= 0 || table.fixed[axis][s]) return;  // a ghost slot or a held DOF stays a = b = 0
-    const double half_c_dt = 0.5 * dt * damping;
-    c.a[axis][s] = (m - half_c_dt) / (m + half_c_dt);
-    c.b[axis][s] = dt / (m + half_c_dt);
+  auto damping = [&](std::size_t s) {
+    return table.damping[s] + (layer ? table.layer_damping[s] : 0.0);
   };
+  auto coefficients = [&](std::size_t s, double extra) {
+    const double m = table.mass[s], half_c_dt = 0.5 * dt * (damping(s) + extra);
+    return std::pair<double, double>((m - half_c_dt) / (m + half_c_dt), dt / (m + half_c_dt));
+  };
+  c.damping_dt.assign(slots, 0.0);
+  c.layer_damping_dt.assign(layer ? slots : 0, 0.0);
+  c.a.assign(slots, 0.0);  // a ghost slot stays a = b = 0
+  c.b.assign(slots, 0.0);
+  c.held.assign(slots, 0);
   for (std::size_t s = 0; s < slots; ++s) {
     c.damping_dt[s] = table.damping[s] * dt;
     if (layer) c.layer_damping_dt[s] = table.layer_damping[s] * dt;
-    for (int axis = 0; axis < 3; ++axis) set(s, axis, table.damping[s] + layer_damping(s));
+    for (int axis = 0; axis < 3; ++axis) {
+      if (table.fixed[axis][s]) c.held[s] |= std::uint8_t(1u << axis);
+    }
+    if (table.mass[s] > 0) std::tie(c.a[s], c.b[s]) = coefficients(s, 0.0);
   }
-  // Each (slot, axis) has at most one dashpot (assemble sums them).
+  // Each (slot, axis) has at most one dashpot (assemble sums them); a held
+  // DOF stays held.
+  c.own.clear();
   for (const Dashpot& d : dashpots) {
-    set(d.slot, d.axis, table.damping[d.slot] + layer_damping(d.slot) + d.coefficient);
+    if (c.held[d.slot] & (1u << d.axis)) continue;
+    const auto [a, b] = coefficients(d.slot, d.coefficient);
+    c.own.push_back({d.slot, d.axis, a, b});
   }
+  std::sort(c.own.begin(), c.own.end(), [](const auto& x, const auto& y) {
+    return x.slot != y.slot ? x.slot < y.slot : x.axis < y.axis;
+  });
+  const std::size_t rows = slots / grid.row_stride;
+  c.own_row_begin.assign(rows + 1, 0);
+  for (const auto& d : c.own) ++c.own_row_begin[d.slot / grid.row_stride + 1];
+  for (std::size_t r = 0; r < rows; ++r) c.own_row_begin[r + 1] += c.own_row_begin[r];
 }
 
 }  // namespace
@@ -67,12 +82,20 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const Model& model,
   std::unique_ptr<Simulation> sim(new Simulation(model, std::move(lattice)));
   sim->dt_ = model.report.dt;
   const LatticeGrid& g = sim->lattice_.grid;
+  set_up_coefficients(sim->lattice_.corners, g, sim->lattice_.dashpots, sim->dt_,
+                      sim->corner_coefficients_);
+  set_up_coefficients(sim->lattice_.centres, g, {}, sim->dt_, sim->centre_coefficients_);
+  // The coefficients hold all the time loop needs of the damping and the
+  // held DOFs; freeing those tables before the state is allocated takes 19
+  // bytes a node off the peak.
+  for (NodeTable* t : {&sim->lattice_.corners, &sim->lattice_.centres}) {
+    t->damping = {};
+    t->layer_damping = {};
+    for (auto& held : t->fixed) held = {};
+  }
   sim->state_.corners.resize(g.corner_slots());
   sim->state_.centres.resize(g.centre_slots());
   initialise_damage(sim->lattice_, sim->state_.damage);
-  set_up_coefficients(sim->lattice_.corners, sim->lattice_.dashpots, sim->dt_,
-                      sim->corner_coefficients_);
-  set_up_coefficients(sim->lattice_.centres, {}, sim->dt_, sim->centre_coefficients_);
   sim->loads_ = build_nodal_loads(model, sim->lattice_);
   sim->forced_v_old_.resize(sim->loads_.forced.size());
   sim->prescribed_v_old_.resize(sim->loads_.prescribed.size());
@@ -123,7 +146,7 @@ void Simulation::apply_forces(double t) {
         f.dof.kind == NodeKind::Corner ? corner_coefficients_ : centre_coefficients_;
     const double v_old = forced_v_old_[i];
     const double v_free = s.v[f.dof.axis][f.dof.slot];
-    const double v_new = v_free + c.b[f.dof.axis][f.dof.slot] * force;
+    const double v_new = v_free + c.b_of(f.dof.axis, f.dof.slot) * force;
     s.v[f.dof.axis][f.dof.slot] = v_new;
     s.u_next[f.dof.axis][f.dof.slot] = s.u[f.dof.axis][f.dof.slot] + dt_ * v_new;
     ledger_.external_work += force * dt_ * 0.5 * (v_old + v_new);
@@ -144,7 +167,7 @@ void Simulation::apply_prescribed(double t_next) {
     const double v_old = prescribed_v_old_[i];
     const double v_free = s.v[p.dof.axis][p.dof.slot];
     const double v_new = (target - s.u[p.dof.axis][p.dof.slot]) / dt_;
-    const double reaction = (v_new - v_free) / c.b[p.dof.axis][p.dof.slot];
+    const double reaction = (v_new - v_free) / c.b_of(p.dof.axis, p.dof.slot);
     s.v[p.dof.axis][p.dof.slot] = v_new;
     s.u_next[p.dof.axis][p.dof.slot] = s.u[p.dof.axis][p.dof.slot] + dt_ * v_new;
     ledger_.external_work += reaction * dt_ * 0.5 * (v_old + v_new);

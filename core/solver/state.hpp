@@ -2,8 +2,10 @@
 // The dynamic state of a run: everything a checkpoint must hold.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "lattice/aligned.hpp"
@@ -57,16 +59,38 @@ struct State {
   }
 };
 
-/// Per-DOF update coefficients of the central-difference step with damping c
-/// taken at the mid-step velocity:
+/// Update coefficients of the central-difference step with damping c taken
+/// at the mid-step velocity:
 ///   v^{n+1/2} = a v^{n-1/2} + b F^n,  a = (m - c dt/2)/(m + c dt/2), b = dt/(m + c dt/2).
-/// Held DOFs have a = b = 0. For the ledger, per node: `damping_dt` is the
+/// One (a, b) per node serves its three DOFs; the few DOFs that differ are
+/// exceptions: held DOFs (a bit in `held`, a = b = 0) and DOFs with a face
+/// dashpot (their own a, b, listed by row). That is 16 bytes a node where
+/// per-DOF arrays took 48. For the ledger, per node: `damping_dt` is the
 /// material's c dt, `layer_damping_dt` the absorbing layer's (empty when the
 /// lattice has no layer).
 struct NodeCoefficients {
-  std::array<AlignedVector<double>, 3> a, b;
+  struct DofCoefficients {
+    std::uint32_t slot = 0;
+    std::uint8_t axis = 0;
+    double a = 0, b = 0;
+  };
+  AlignedVector<double> a, b;
+  AlignedVector<std::uint8_t> held;          // bit `axis` set: that DOF is held
+  std::vector<DofCoefficients> own;          // in (slot, axis) order
+  std::vector<std::uint32_t> own_row_begin;  // own[own_row_begin[r] ..] lie in row r
   AlignedVector<double> damping_dt;
   AlignedVector<double> layer_damping_dt;
+
+  /// The coefficient b of one DOF (apply_forces and apply_prescribed).
+  double b_of(int axis, std::size_t slot) const {
+    if (held[slot] & (1u << axis)) return 0.0;
+    const auto it =
+        std::lower_bound(own.begin(), own.end(), std::pair<std::size_t, int>(slot, axis),
+                         [](const DofCoefficients& d, const std::pair<std::size_t, int>& key) {
+                           return d.slot != key.first ? d.slot < key.first : d.axis < key.second;
+                         });
+    return it != own.end() && it->slot == slot && it->axis == axis ? it->b : b[slot];
+  }
 };
 
 }  // namespace ldem

@@ -14,6 +14,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -124,6 +126,7 @@ void run_kernel_case(const Case& c) {
 
 // Simulation 1 end to end: load, validate, run, write the result file.
 void run_e2e_case(const Case& c) {
+  spdlog::set_level(spdlog::level::warn);  // stdout carries only the record
   const auto t0 = Clock::now();
   auto scenario = ldem::load_scenario(std::string(LDEM_SOURCE_DIR) + "/examples/sim1.textproto");
   if (!scenario.ok()) std::exit(1);

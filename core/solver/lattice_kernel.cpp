@@ -252,7 +252,7 @@ void gather_centre_row(const Lattice& lat, const RowAccess& rows, long j, long k
 
 // v^{n+1/2} = a v + b F, u^{n+1} = u + dt v^{n+1/2}; returns sum c dt vbar^2
 // of the material's c and, with kLayer, of the absorbing layer's c. Row r's
-// DOFs with coefficients of their own (dashpots) are redone after the sweep,
+// DOFs with coefficients of their own (held ones, dashpots) are redone after the sweep,
 // from their old velocities kept in `own_v_old`, and their share of the sums
 // corrected.
 template <bool kLayer>
@@ -263,7 +263,6 @@ StepDissipation update_row(std::size_t n, std::size_t r, std::size_t row_stride,
   const std::size_t offset = r * row_stride + 1;
   const double* __restrict a = c.a.data() + offset;
   const double* __restrict b = c.b.data() + offset;
-  const std::uint8_t* __restrict held = c.held.data() + offset;
   const double* __restrict cdt = c.damping_dt.data() + offset;
   const double* __restrict ldt = kLayer ? c.layer_damping_dt.data() + offset : nullptr;
   double* __restrict vx = s.v[0].data() + offset;
@@ -282,13 +281,14 @@ StepDissipation update_row(std::size_t n, std::size_t r, std::size_t row_stride,
   for (std::size_t e = own_begin; e < own_end; ++e) {
     own_v_old[e - own_begin] = v[c.own[e].axis][c.own[e].slot - offset];
   }
+  const unsigned held = c.row_held[r];
+  const bool held_x = held & 1u, held_y = held & 2u, held_z = held & 4u;
   double dissipated = 0.0, absorbed = 0.0;
 #pragma omp simd reduction(+ : dissipated, absorbed)
   for (std::size_t i = 0; i < n; ++i) {
-    const unsigned h = held[i];
-    const double wx = (h & 1u) ? 0.0 : a[i] * vx[i] + b[i] * fx[i];
-    const double wy = (h & 2u) ? 0.0 : a[i] * vy[i] + b[i] * fy[i];
-    const double wz = (h & 4u) ? 0.0 : a[i] * vz[i] + b[i] * fz[i];
+    const double wx = held_x ? 0.0 : a[i] * vx[i] + b[i] * fx[i];
+    const double wy = held_y ? 0.0 : a[i] * vy[i] + b[i] * fy[i];
+    const double wz = held_z ? 0.0 : a[i] * vz[i] + b[i] * fz[i];
     const double mx = 0.5 * (vx[i] + wx), my = 0.5 * (vy[i] + wy), mz = 0.5 * (vz[i] + wz);
     const double vbar2 = mx * mx + my * my + mz * mz;
     dissipated += cdt[i] * vbar2;

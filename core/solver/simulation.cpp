@@ -23,7 +23,7 @@ namespace {
 
 void set_up_coefficients(const NodeTable& table, const LatticeGrid& grid,
                          const std::vector<Dashpot>& dashpots, double dt, NodeCoefficients& c) {
-  const std::size_t slots = table.mass.size();
+  const std::size_t slots = table.mass.size(), stride = grid.row_stride, rows = slots / stride;
   const bool layer = !table.layer_damping.empty();
   auto damping = [&](std::size_t s) {
     return table.damping[s] + (layer ? table.layer_damping[s] : 0.0);
@@ -32,33 +32,50 @@ void set_up_coefficients(const NodeTable& table, const LatticeGrid& grid,
     const double m = table.mass[s], half_c_dt = 0.5 * dt * (damping(s) + extra);
     return std::pair<double, double>((m - half_c_dt) / (m + half_c_dt), dt / (m + half_c_dt));
   };
+  c.row_stride = stride;
   c.damping_dt.assign(slots, 0.0);
   c.layer_damping_dt.assign(layer ? slots : 0, 0.0);
   c.a.assign(slots, 0.0);  // a ghost slot stays a = b = 0
   c.b.assign(slots, 0.0);
-  c.held.assign(slots, 0);
   for (std::size_t s = 0; s < slots; ++s) {
     c.damping_dt[s] = table.damping[s] * dt;
     if (layer) c.layer_damping_dt[s] = table.layer_damping[s] * dt;
-    for (int axis = 0; axis < 3; ++axis) {
-      if (table.fixed[axis][s]) c.held[s] |= std::uint8_t(1u << axis);
-    }
     if (table.mass[s] > 0) std::tie(c.a[s], c.b[s]) = coefficients(s, 0.0);
+  }
+  // Rows held whole in an axis; the other held DOFs are listed.
+  c.row_held.assign(rows, 0);
+  c.own.clear();
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (int axis = 0; axis < 3; ++axis) {
+      bool all = true, any_node = false;
+      for (std::size_t s = r * stride; s < (r + 1) * stride; ++s) {
+        if (!(table.mass[s] > 0)) continue;
+        any_node = true;
+        all = all && table.fixed[axis][s];
+      }
+      if (any_node && all) c.row_held[r] |= std::uint8_t(1u << axis);
+    }
+  }
+  auto held = [&](std::size_t s, int axis) { return table.mass[s] > 0 && table.fixed[axis][s]; };
+  for (std::size_t s = 0; s < slots; ++s) {
+    for (int axis = 0; axis < 3; ++axis) {
+      if (held(s, axis) && !(c.row_held[s / stride] & (1u << axis))) {
+        c.own.push_back({static_cast<std::uint32_t>(s), static_cast<std::uint8_t>(axis), 0, 0});
+      }
+    }
   }
   // Each (slot, axis) has at most one dashpot (assemble sums them); a held
   // DOF stays held.
-  c.own.clear();
   for (const Dashpot& d : dashpots) {
-    if (c.held[d.slot] & (1u << d.axis)) continue;
+    if (table.fixed[d.axis][d.slot]) continue;
     const auto [a, b] = coefficients(d.slot, d.coefficient);
     c.own.push_back({d.slot, d.axis, a, b});
   }
   std::sort(c.own.begin(), c.own.end(), [](const auto& x, const auto& y) {
     return x.slot != y.slot ? x.slot < y.slot : x.axis < y.axis;
   });
-  const std::size_t rows = slots / grid.row_stride;
   c.own_row_begin.assign(rows + 1, 0);
-  for (const auto& d : c.own) ++c.own_row_begin[d.slot / grid.row_stride + 1];
+  for (const auto& d : c.own) ++c.own_row_begin[d.slot / stride + 1];
   for (std::size_t r = 0; r < rows; ++r) c.own_row_begin[r + 1] += c.own_row_begin[r];
 }
 

@@ -62,20 +62,23 @@ struct State {
 /// Update coefficients of the central-difference step with damping c taken
 /// at the mid-step velocity:
 ///   v^{n+1/2} = a v^{n-1/2} + b F^n,  a = (m - c dt/2)/(m + c dt/2), b = dt/(m + c dt/2).
-/// One (a, b) per node serves its three DOFs; the few DOFs that differ are
-/// exceptions: held DOFs (a bit in `held`, a = b = 0) and DOFs with a face
-/// dashpot (their own a, b, listed by row). That is 16 bytes a node where
-/// per-DOF arrays took 48. For the ledger, per node: `damping_dt` is the
-/// material's c dt, `layer_damping_dt` the absorbing layer's (empty when the
-/// lattice has no layer).
+/// One (a, b) per node serves its three DOFs; held DOFs have a = b = 0. Where
+/// a whole row is held in one axis (a symmetry or fixed face across the rows)
+/// `row_held` says so; every other DOF that differs from its node is listed
+/// with its own a, b by row: held ones on a face across the row, and DOFs
+/// with a face dashpot. That is 16 bytes a node where per-DOF arrays took
+/// 48, and the sweep stays branch-free. For the ledger, per node:
+/// `damping_dt` is the material's c dt, `layer_damping_dt` the absorbing
+/// layer's (empty when the lattice has no layer).
 struct NodeCoefficients {
   struct DofCoefficients {
     std::uint32_t slot = 0;
     std::uint8_t axis = 0;
     double a = 0, b = 0;
   };
+  std::size_t row_stride = 0;
   AlignedVector<double> a, b;
-  AlignedVector<std::uint8_t> held;          // bit `axis` set: that DOF is held
+  std::vector<std::uint8_t> row_held;        // per row: bit `axis` set if every node holds it
   std::vector<DofCoefficients> own;          // in (slot, axis) order
   std::vector<std::uint32_t> own_row_begin;  // own[own_row_begin[r] ..] lie in row r
   AlignedVector<double> damping_dt;
@@ -83,7 +86,7 @@ struct NodeCoefficients {
 
   /// The coefficient b of one DOF (apply_forces and apply_prescribed).
   double b_of(int axis, std::size_t slot) const {
-    if (held[slot] & (1u << axis)) return 0.0;
+    if (row_held[slot / row_stride] & (1u << axis)) return 0.0;
     const auto it =
         std::lower_bound(own.begin(), own.end(), std::pair<std::size_t, int>(slot, axis),
                          [](const DofCoefficients& d, const std::pair<std::size_t, int>& key) {

@@ -12,6 +12,7 @@
 #include "solver/bar_elongation.hpp"
 #include "solver/family_rows.hpp"
 
+#include <array>
 #include <cmath>
 #include <initializer_list>
 #include <vector>
@@ -408,45 +409,93 @@ void internal_forces_impl(const Lattice& lat, const State& state, ForceField& cf
   });
 }
 
-// Sum over the bars of one family of k e(u) e(w) / 2, bars counted once at
-// their start node.
-template <bool kNL>
-double family_energy(const Lattice& lat, int family, const State& state, bool mixed) {
+// Sum over the bars of one family in one row of k e(u) e(w) / 2 (w = u, or
+// u^{n+1} for the mixed energy), bars counted once at their start node.
+// e(u) e(w) is one division: (n_u n_w) / (d_u d_w).
+template <bool kNL, bool kMixed, bool kDamaged>
+double family_row_energy(const Lattice& lat, int family, long r, const State& state) {
   const LatticeGrid& g = lat.grid;
   const NodeState& from = family_starts_at_corner(family) ? state.corners : state.centres;
   const NodeState& to = family_ends_at_corner(family) ? state.corners : state.centres;
   const Vec3 x = lat.bar_vector(family);
   const double l0 = std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
-  const long rows = family_row_count(g, family);
-  const bool damaged = state.damage.enabled();
-  std::vector<double> sums(rows, 0.0);
-#pragma omp parallel for schedule(static)
-  for (long r = 0; r < rows; ++r) {
-    const FamilyRow row = family_row(g, family, r);
-    const std::size_t start = row.start, end = row.end, n = row.count;
-    const float* k_bar = lat.stiffness[family].data() + start;
-    const float* w_bar = damaged ? state.damage.tension_ratio[family].data() + start : k_bar;
-    double sum = 0.0;
-    // Slots without a bar have zero stiffness and finite (ghost) displacements.
+  const FamilyRow row = family_row(g, family, r);
+  const std::size_t s0 = row.start, e0 = row.end, n = row.count;
+  const auto& w_from = kMixed ? from.u_next : from.u;
+  const auto& w_to = kMixed ? to.u_next : to.u;
+  const float* __restrict k_bar = lat.stiffness[family].data() + s0;
+  const float* __restrict ratio = kDamaged ? state.damage.tension_ratio[family].data() + s0 : k_bar;
+  const double* __restrict ax = from.u[0].data() + s0;
+  const double* __restrict ay = from.u[1].data() + s0;
+  const double* __restrict az = from.u[2].data() + s0;
+  const double* __restrict bx = to.u[0].data() + e0;
+  const double* __restrict by = to.u[1].data() + e0;
+  const double* __restrict bz = to.u[2].data() + e0;
+  const double* __restrict cx = w_from[0].data() + s0;
+  const double* __restrict cy = w_from[1].data() + s0;
+  const double* __restrict cz = w_from[2].data() + s0;
+  const double* __restrict dx = w_to[0].data() + e0;
+  const double* __restrict dy = w_to[1].data() + e0;
+  const double* __restrict dz = w_to[2].data() + e0;
+  double sum = 0.0;
+  // Slots without a bar have zero stiffness and finite (ghost) displacements.
 #pragma omp simd reduction(+ : sum)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double e_u = elongation<kNL>(x.x, x.y, x.z, l0, to.u[0][end + i] - from.u[0][start + i],
-                                         to.u[1][end + i] - from.u[1][start + i],
-                                         to.u[2][end + i] - from.u[2][start + i]);
-      const double e_w = mixed ? elongation<kNL>(x.x, x.y, x.z, l0,
-                                                 to.u_next[0][end + i] - from.u_next[0][start + i],
-                                                 to.u_next[1][end + i] - from.u_next[1][start + i],
-                                                 to.u_next[2][end + i] - from.u_next[2][start + i])
-                               : e_u;
-      // With damage, the secant stiffness of the force the step used (tension at u).
-      const double w = damaged && e_u > 0 ? double(w_bar[i]) : 1.0;
-      sum += 0.5 * lat.reference_stiffness[family] * double(k_bar[i]) * w * e_u * e_w;
+  for (std::size_t i = 0; i < n; ++i) {
+    const ElongationParts e_u =
+        elongation_parts<kNL>(x.x, x.y, x.z, l0, bx[i] - ax[i], by[i] - ay[i], bz[i] - az[i]);
+    const ElongationParts e_w = kMixed ? elongation_parts<kNL>(x.x, x.y, x.z, l0, dx[i] - cx[i],
+                                                               dy[i] - cy[i], dz[i] - cz[i])
+                                       : e_u;
+    // With damage, the secant stiffness of the force the step used (tension at u).
+    const double w = kDamaged && e_u.numerator > 0 ? double(ratio[i]) : 1.0;
+    sum += double(k_bar[i]) * w * (e_u.numerator * e_w.numerator) /
+           (e_u.denominator * e_w.denominator);
+  }
+  return 0.5 * lat.reference_stiffness[family] * sum;
+}
+
+template <bool kNL, bool kMixed, bool kDamaged>
+double lattice_bar_energy(const Lattice& lat, const State& state) {
+  const LatticeGrid& g = lat.grid;
+  std::array<std::vector<double>, kBarFamilyCount> sums;
+  for (int f = 0; f < kBarFamilyCount; ++f) sums[f].assign(family_row_count(g, f), 0.0);
+  // Row by row of start nodes, every family that starts there, in one
+  // parallel region; summed per family in row order afterwards (the same
+  // bits for any thread count).
+  const long corner_rows = family_row_count(g, kEdgeX), centre_rows = family_row_count(g, kCentreX);
+#pragma omp parallel
+  {
+#pragma omp for schedule(static) nowait
+    for (long r = 0; r < corner_rows; ++r) {
+      for (int f = kEdgeX; f <= kEdgeZ; ++f) {
+        sums[f][r] = family_row_energy<kNL, kMixed, kDamaged>(lat, f, r, state);
+      }
     }
-    sums[r] = sum;
+#pragma omp for schedule(static) nowait
+    for (long r = 0; r < centre_rows; ++r) {
+      for (int f = kEdgeZ + 1; f < kBarFamilyCount; ++f) {
+        sums[f][r] = family_row_energy<kNL, kMixed, kDamaged>(lat, f, r, state);
+      }
+    }
   }
   double total = 0.0;
-  for (double s : sums) total += s;
+  for (const std::vector<double>& family : sums) {
+    double sum = 0.0;
+    for (double s : family) sum += s;
+    total += sum;
+  }
   return total;
+}
+
+template <bool kNL>
+double bar_energy(const Lattice& lat, const State& state, bool mixed) {
+  const bool damaged = state.damage.enabled();
+  if (mixed) {
+    return damaged ? lattice_bar_energy<kNL, true, true>(lat, state)
+                   : lattice_bar_energy<kNL, true, false>(lat, state);
+  }
+  return damaged ? lattice_bar_energy<kNL, false, true>(lat, state)
+                 : lattice_bar_energy<kNL, false, false>(lat, state);
 }
 
 }  // namespace
@@ -483,10 +532,8 @@ double elastic_energy(const Lattice& lattice, const State& state, Geometry geome
     const double u = state.centres.u[m.axis][m.slot];
     total += 0.5 * m.stiffness * u * (mixed ? state.centres.u_next[m.axis][m.slot] : u);
   }
-  for (int f = 0; f < kBarFamilyCount; ++f) {
-    total += geometry == Geometry::Nonlinear ? family_energy<true>(lattice, f, state, mixed)
-                                             : family_energy<false>(lattice, f, state, mixed);
-  }
+  total += geometry == Geometry::Nonlinear ? bar_energy<true>(lattice, state, mixed)
+                                           : bar_energy<false>(lattice, state, mixed);
   return total;
 }
 

@@ -72,6 +72,38 @@ inline void bar_end(double k, double sx, double sy, double sz, double l0, double
   fz += s * dz;
 }
 
+// The six bars along the axes from node a to its neighbours of the same
+// kind, stiffness kx / ky / kz at each bar's start node (strides 1, sy, sz).
+inline void axis_bars(const float* kx, const float* ky, const float* kz, const double* ux,
+                      const double* uy, const double* uz, std::size_t a, std::size_t sy,
+                      std::size_t sz, double l, double ax, double ay, double az, double& gx,
+                      double& gy, double& gz) {
+  bar_end(kx[a], l, 0, 0, l, ax, ay, az, ux[a + 1], uy[a + 1], uz[a + 1], gx, gy, gz);
+  bar_end(kx[a - 1], -l, 0, 0, l, ax, ay, az, ux[a - 1], uy[a - 1], uz[a - 1], gx, gy, gz);
+  bar_end(ky[a], 0, l, 0, l, ax, ay, az, ux[a + sy], uy[a + sy], uz[a + sy], gx, gy, gz);
+  bar_end(ky[a - sy], 0, -l, 0, l, ax, ay, az, ux[a - sy], uy[a - sy], uz[a - sy], gx, gy, gz);
+  bar_end(kz[a], 0, 0, l, l, ax, ay, az, ux[a + sz], uy[a + sz], uz[a + sz], gx, gy, gz);
+  bar_end(kz[a - sz], 0, 0, -l, l, ax, ay, az, ux[a - sz], uy[a - sz], uz[a - sz], gx, gy, gz);
+}
+
+// The displacement arrays of both node kinds.
+struct Displacements {
+  explicit Displacements(const ReferenceLattice& L)
+      : cx(L.corner.u[0].data()),
+        cy(L.corner.u[1].data()),
+        cz(L.corner.u[2].data()),
+        zx(L.centre.u[0].data()),
+        zy(L.centre.u[1].data()),
+        zz(L.centre.u[2].data()) {}
+  const double *cx, *cy, *cz, *zx, *zy, *zz;
+};
+
+// M(D, ox, oy, oz) for the eight diagonals, D = ox + 2 oy + 4 oz.
+#define LDEM_FOR_EACH_DIAGONAL(M)                                                     \
+  M(0, 0, 0, 0)                                                                       \
+  M(1, 1, 0, 0) M(2, 0, 1, 0) M(3, 1, 1, 0) M(4, 0, 0, 1) M(5, 1, 0, 1) M(6, 0, 1, 1) \
+      M(7, 1, 1, 1)
+
 // Leapfrog on one row of n nodes starting at element o.
 inline void update(Nodes& nodes, std::size_t o, std::size_t n, double dt, const double* fx,
                    const double* fy, const double* fz) {
@@ -100,12 +132,9 @@ void corner_row(ReferenceLattice& L, long j, long k, double dt, double* __restri
                 double* __restrict fy, double* __restrict fz) {
   const std::size_t o = L.at(0, j, k), sy = L.X, sz = L.X * L.Y, n = L.nx + 1;
   const double h = L.h, l = 2 * h, ld = std::sqrt(3.0) * h;
-  const double* __restrict cx = L.corner.u[0].data();
-  const double* __restrict cy = L.corner.u[1].data();
-  const double* __restrict cz = L.corner.u[2].data();
-  const double* __restrict zx = L.centre.u[0].data();
-  const double* __restrict zy = L.centre.u[1].data();
-  const double* __restrict zz = L.centre.u[2].data();
+  const Displacements u(L);
+  const double* __restrict cx = u.cx, * __restrict cy = u.cy, * __restrict cz = u.cz;
+  const double* __restrict zx = u.zx, * __restrict zy = u.zy, * __restrict zz = u.zz;
   const float* __restrict ex = L.edge[0].data();
   const float* __restrict ey = L.edge[1].data();
   const float* __restrict ez = L.edge[2].data();
@@ -116,12 +145,7 @@ void corner_row(ReferenceLattice& L, long j, long k, double dt, double* __restri
     const std::size_t a = o + i;
     const double ax = cx[a], ay = cy[a], az = cz[a];
     double gx = 0, gy = 0, gz = 0;
-    bar_end(ex[a], l, 0, 0, l, ax, ay, az, cx[a + 1], cy[a + 1], cz[a + 1], gx, gy, gz);
-    bar_end(ex[a - 1], -l, 0, 0, l, ax, ay, az, cx[a - 1], cy[a - 1], cz[a - 1], gx, gy, gz);
-    bar_end(ey[a], 0, l, 0, l, ax, ay, az, cx[a + sy], cy[a + sy], cz[a + sy], gx, gy, gz);
-    bar_end(ey[a - sy], 0, -l, 0, l, ax, ay, az, cx[a - sy], cy[a - sy], cz[a - sy], gx, gy, gz);
-    bar_end(ez[a], 0, 0, l, l, ax, ay, az, cx[a + sz], cy[a + sz], cz[a + sz], gx, gy, gz);
-    bar_end(ez[a - sz], 0, 0, -l, l, ax, ay, az, cx[a - sz], cy[a - sz], cz[a - sz], gx, gy, gz);
+    axis_bars(ex, ey, ez, cx, cy, cz, a, sy, sz, l, ax, ay, az, gx, gy, gz);
     // The diagonal D from centre (i - ox, j - oy, k - oz) ends here.
 #define LDEM_REFERENCE_DIAGONAL(D, ox, oy, oz)                                                   \
   {                                                                                              \
@@ -129,14 +153,7 @@ void corner_row(ReferenceLattice& L, long j, long k, double dt, double* __restri
     bar_end(d[D][b], (1 - 2 * (ox)) * h, (1 - 2 * (oy)) * h, (1 - 2 * (oz)) * h, ld, ax, ay, az, \
             zx[b], zy[b], zz[b], gx, gy, gz);                                                    \
   }
-    LDEM_REFERENCE_DIAGONAL(0, 0, 0, 0)
-    LDEM_REFERENCE_DIAGONAL(1, 1, 0, 0)
-    LDEM_REFERENCE_DIAGONAL(2, 0, 1, 0)
-    LDEM_REFERENCE_DIAGONAL(3, 1, 1, 0)
-    LDEM_REFERENCE_DIAGONAL(4, 0, 0, 1)
-    LDEM_REFERENCE_DIAGONAL(5, 1, 0, 1)
-    LDEM_REFERENCE_DIAGONAL(6, 0, 1, 1)
-    LDEM_REFERENCE_DIAGONAL(7, 1, 1, 1)
+    LDEM_FOR_EACH_DIAGONAL(LDEM_REFERENCE_DIAGONAL)
 #undef LDEM_REFERENCE_DIAGONAL
     fx[i] = gx;
     fy[i] = gy;
@@ -149,12 +166,9 @@ void centre_row(ReferenceLattice& L, long j, long k, double dt, double* __restri
                 double* __restrict fy, double* __restrict fz) {
   const std::size_t o = L.at(0, j, k), sy = L.X, sz = L.X * L.Y, n = L.nx;
   const double h = L.h, l = 2 * h, ld = std::sqrt(3.0) * h;
-  const double* __restrict cx = L.corner.u[0].data();
-  const double* __restrict cy = L.corner.u[1].data();
-  const double* __restrict cz = L.corner.u[2].data();
-  const double* __restrict zx = L.centre.u[0].data();
-  const double* __restrict zy = L.centre.u[1].data();
-  const double* __restrict zz = L.centre.u[2].data();
+  const Displacements u(L);
+  const double* __restrict cx = u.cx, * __restrict cy = u.cy, * __restrict cz = u.cz;
+  const double* __restrict zx = u.zx, * __restrict zy = u.zy, * __restrict zz = u.zz;
   const float* __restrict bx = L.centre_bar[0].data();
   const float* __restrict by = L.centre_bar[1].data();
   const float* __restrict bz = L.centre_bar[2].data();
@@ -172,21 +186,9 @@ void centre_row(ReferenceLattice& L, long j, long k, double dt, double* __restri
     bar_end(d[D][a], (2 * (ox)-1) * h, (2 * (oy)-1) * h, (2 * (oz)-1) * h, ld, ax, ay, az, cx[b], \
             cy[b], cz[b], gx, gy, gz);                                                            \
   }
-    LDEM_REFERENCE_DIAGONAL(0, 0, 0, 0)
-    LDEM_REFERENCE_DIAGONAL(1, 1, 0, 0)
-    LDEM_REFERENCE_DIAGONAL(2, 0, 1, 0)
-    LDEM_REFERENCE_DIAGONAL(3, 1, 1, 0)
-    LDEM_REFERENCE_DIAGONAL(4, 0, 0, 1)
-    LDEM_REFERENCE_DIAGONAL(5, 1, 0, 1)
-    LDEM_REFERENCE_DIAGONAL(6, 0, 1, 1)
-    LDEM_REFERENCE_DIAGONAL(7, 1, 1, 1)
+    LDEM_FOR_EACH_DIAGONAL(LDEM_REFERENCE_DIAGONAL)
 #undef LDEM_REFERENCE_DIAGONAL
-    bar_end(bx[a], l, 0, 0, l, ax, ay, az, zx[a + 1], zy[a + 1], zz[a + 1], gx, gy, gz);
-    bar_end(bx[a - 1], -l, 0, 0, l, ax, ay, az, zx[a - 1], zy[a - 1], zz[a - 1], gx, gy, gz);
-    bar_end(by[a], 0, l, 0, l, ax, ay, az, zx[a + sy], zy[a + sy], zz[a + sy], gx, gy, gz);
-    bar_end(by[a - sy], 0, -l, 0, l, ax, ay, az, zx[a - sy], zy[a - sy], zz[a - sy], gx, gy, gz);
-    bar_end(bz[a], 0, 0, l, l, ax, ay, az, zx[a + sz], zy[a + sz], zz[a + sz], gx, gy, gz);
-    bar_end(bz[a - sz], 0, 0, -l, l, ax, ay, az, zx[a - sz], zy[a - sz], zz[a - sz], gx, gy, gz);
+    axis_bars(bx, by, bz, zx, zy, zz, a, sy, sz, l, ax, ay, az, gx, gy, gz);
     fx[i] = gx;
     fy[i] = gy;
     fz[i] = gz;
@@ -265,6 +267,8 @@ std::uint64_t count_bars(const ReferenceLattice& L) {
     bars += std::count_if(f.begin(), f.end(), [](float k) { return k != 0; });
   return bars;
 }
+
+#undef LDEM_FOR_EACH_DIAGONAL
 
 }  // namespace
 

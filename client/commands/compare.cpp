@@ -1,13 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // `ldemctl compare BASELINE.h5 BARRIER.h5 --line surface`: the reduction ratio
 // r_uz(x') of Eq. 20 along a line probe of two runs (docs/compare.md).
-#include <fcntl.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <memory>
@@ -17,6 +13,7 @@
 #include "analysis/reduction_ratio.hpp"
 #include "commands/commands.hpp"
 #include "commands/scenario_input.hpp"
+#include "common/atomic_file.hpp"
 #include "exit_codes.hpp"
 #include "io/result_reader.hpp"
 
@@ -124,46 +121,6 @@ std::string table_text(const CompareOptions& o, const ReductionTable& table,
   return out;
 }
 
-Status os_error(const std::string& what, const fs::path& path, int error) {
-  return Status(StatusCode::kUnavailable,
-                "cannot " + what + " " + path.string() + ": " + std::strerror(error));
-}
-
-/// Writes `text` to `path` whole or not at all: a temporary file in the same
-/// directory, fsynced, then renamed over `path`.
-Status write_atomically(const fs::path& path, const std::string& text) {
-  const fs::path temporary = path.string() + ".tmp." + std::to_string(getpid());
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    return os_error("create", temporary, errno);
-  }
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0 && errno == EINTR) {
-      continue;
-    }
-    if (n < 0) {
-      const int error = errno;
-      (void)::close(fd);
-      (void)::unlink(temporary.c_str());
-      return os_error("write", temporary, error);
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int error = errno;
-    (void)::unlink(temporary.c_str());
-    return os_error("write", temporary, error);
-  }
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
-    const int error = errno;
-    (void)::unlink(temporary.c_str());
-    return os_error("rename to", path, error);
-  }
-  return {};
-}
-
 /// A number option's check with a readable message (CLI11's own prints the
 /// range up to DBL_MAX): `strict` for > 0, otherwise >= 0.
 CLI::Validator at_least_zero(bool strict) {
@@ -254,12 +211,12 @@ void add_compare_command(CLI::App& app, const GlobalOptions& global, int& exit_c
     }
     const std::string json = table_json(o, table.value(), lambda_min_source);
     if (!o.csv.empty()) {
-      if (Status s = write_atomically(o.csv, table_csv(table.value())); !s.ok()) {
+      if (Status s = write_file_atomically(o.csv, table_csv(table.value())); !s.ok()) {
         return fail(s);
       }
     }
     if (!o.json.empty()) {
-      if (Status s = write_atomically(o.json, json); !s.ok()) {
+      if (Status s = write_file_atomically(o.json, json); !s.ok()) {
         return fail(s);
       }
     }

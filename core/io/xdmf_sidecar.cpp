@@ -3,15 +3,11 @@
 // data items, and a snapshot is one hyperslab of /snapshots/<field>.
 #include "io/xdmf_sidecar.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdio>
 #include <string>
-#include <system_error>
 #include <vector>
 
+#include "common/atomic_file.hpp"
 #include "io/hdf5_access.hpp"
 
 namespace ldem {
@@ -218,56 +214,6 @@ std::string xml_escaped(const std::string& text) {
   return out;
 }
 
-Status os_error(const std::string& what, const fs::path& path, int error) {
-  return Status(StatusCode::kUnavailable, "cannot " + what + " " + path.string() + ": " +
-                                              std::generic_category().message(error));
-}
-
-Status fsync_path(const fs::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    return os_error("open to fsync", path, errno);
-  }
-  const int rc = ::fsync(fd);
-  const int error = errno;
-  ::close(fd);
-  return rc == 0 ? Status{} : os_error("fsync", path, error);
-}
-
-Status write_atomically(const fs::path& path, const std::string& text) {
-  fs::path partial = path;
-  partial += ".partial";
-  const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    return os_error("create", partial, errno);
-  }
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0 && errno == EINTR) {
-      continue;
-    }
-    if (n < 0) {
-      const int error = errno;
-      (void)::close(fd);
-      (void)::unlink(partial.c_str());
-      return os_error("write", partial, error);
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int error = errno;
-    (void)::unlink(partial.c_str());
-    return os_error("write", partial, error);
-  }
-  if (std::rename(partial.c_str(), path.c_str()) != 0) {
-    const int error = errno;
-    (void)::unlink(partial.c_str());
-    return os_error("rename to", path, error);
-  }
-  return fsync_path(path.has_parent_path() ? path.parent_path() : fs::path("."));
-}
-
 }  // namespace
 
 fs::path xdmf_sidecar_path(const fs::path& result_file) {
@@ -290,7 +236,7 @@ Status write_xdmf_sidecar(const fs::path& result_file) {
     return about(facts.status());
   }
   const std::string text = document(facts.value(), xml_escaped(result_file.filename().string()));
-  Status s = write_atomically(xdmf_sidecar_path(result_file), text);
+  Status s = write_file_atomically(xdmf_sidecar_path(result_file), text);
   return s.ok() ? s : about(s);
 }
 

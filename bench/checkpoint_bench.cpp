@@ -45,7 +45,7 @@ class CancelAfter : public ldem::RunObserver {
       requested_ = Clock::now();
     }
   }
-  void on_checkpoint(std::uint64_t, const fs::path&) override {
+  void on_checkpoint(std::uint64_t, double, const fs::path&) override {
     write_seconds = seconds_since(requested_);
   }
   double write_seconds = 0;

@@ -42,10 +42,11 @@ class SocketObserver final : public RunObserver {
     event.set_warning(std::string(warning));
     send(event);
   }
-  void on_checkpoint(std::uint64_t step, const std::filesystem::path& path) override {
+  void on_checkpoint(std::uint64_t step, double time, const std::filesystem::path& path) override {
     (void)path;  // the daemon knows where it asked for checkpoints
     v1::WorkerEvent event;
     event.mutable_checkpoint()->set_step(step);
+    event.mutable_checkpoint()->set_time(time);
     send(event);
   }
 

@@ -78,8 +78,9 @@ void JobEventDisplay::on_event(const v1::JobEvent& event) {
     case v1::JobEvent::kCheckpoint:
       if (!progress_.terminal()) {
         char text[96];
-        std::snprintf(text, sizeof text, "checkpoint at step %llu",
-                      static_cast<unsigned long long>(event.checkpoint().step()));
+        std::snprintf(text, sizeof text, "checkpoint at step %llu (t = %.4g s)",
+                      static_cast<unsigned long long>(event.checkpoint().step()),
+                      event.checkpoint().time());
         progress_.note(text, when);
       }
       break;

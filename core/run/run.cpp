@@ -71,7 +71,7 @@ Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::st
                  sim.step_index(), double(bytes.value()) / 1e6,
                  std::chrono::duration<double>(Clock::now() - begin).count());
     checkpointed_step = sim.step_index();
-    observer.on_checkpoint(sim.step_index(), request.checkpoint.path);
+    observer.on_checkpoint(sim.step_index(), sim.time(), request.checkpoint.path);
     return {};
   };
 

@@ -37,9 +37,11 @@ class RunObserver {
   virtual void on_progress(const Progress& progress) { (void)progress; }
   virtual void on_energy(const EnergySample& sample) { (void)sample; }
   virtual void on_warning(std::string_view warning) { (void)warning; }
-  /// A checkpoint of the state after `step` steps is complete at `path`.
-  virtual void on_checkpoint(std::uint64_t step, const std::filesystem::path& path) {
+  /// A checkpoint of the state after `step` steps (simulated time `time`, s)
+  /// is complete at `path`.
+  virtual void on_checkpoint(std::uint64_t step, double time, const std::filesystem::path& path) {
     (void)step;
+    (void)time;
     (void)path;
   }
 };

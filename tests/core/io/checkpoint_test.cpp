@@ -138,13 +138,14 @@ class Recording : public RunObserver {
     if (trigger_ == Trigger::kProgress && p.step >= cancel_at_) stop_->request_stop();
   }
   void on_energy(const EnergySample& s) override { energy_times.push_back(s.time); }
-  void on_checkpoint(std::uint64_t step, const fs::path& path) override {
+  void on_checkpoint(std::uint64_t step, double time, const fs::path& path) override {
     checkpoints.push_back(step);
+    checkpoint_times.push_back(time);
     EXPECT_TRUE(fs::exists(path));
     if (trigger_ == Trigger::kCheckpoint && step >= cancel_at_) stop_->request_stop();
   }
   std::vector<std::uint64_t> progress_steps, checkpoints;
-  std::vector<double> energy_times;
+  std::vector<double> energy_times, checkpoint_times;
 
  private:
   std::stop_source* stop_ = nullptr;
@@ -177,6 +178,8 @@ Status run_and_cancel(const Model& m, const fs::path& output, const fs::path& ch
   EXPECT_FALSE(observer.checkpoints.empty());
   if (!observer.checkpoints.empty()) {
     EXPECT_EQ(observer.checkpoints.back(), cancel_at);
+    // The simulated time of the checkpointed state: steps x dt.
+    EXPECT_DOUBLE_EQ(observer.checkpoint_times.back(), double(cancel_at) * m.report.dt);
   }
   if (periodic) {
     EXPECT_EQ(observer.checkpoints.size(), cancel_at - (observer.progress_steps.front() - 1));

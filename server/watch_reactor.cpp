@@ -97,8 +97,15 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::JobEvent> {
       const std::optional<v1::Job> job = store_.get(job_id_);
       if (!job)
         return finish(grpc::Status(grpc::StatusCode::NOT_FOUND, "job " + job_id_ + " was deleted"));
-      // Every event of a finished job is stored: nothing more will come.
-      if (is_terminal(job->state())) return finish(grpc::Status::OK);
+      // A finished job's events are all in the database, committed with its
+      // final state; the log's tail can lag that commit for a moment, so the
+      // rest (the outcome at least) is read from the database.
+      if (is_terminal(job->state())) {
+        batch_ = store_.events(job_id_, next_, kBatch);
+        batch_index_ = 0;
+        if (!batch_.empty()) continue;
+        return finish(grpc::Status::OK);
+      }
       if (log_.wait(job_id_, next_, waker_)) return;
     }
   }

@@ -275,7 +275,10 @@ TEST(JobLifecycle, AScenarioOverTheServersLimitsIsResourceExhaustedWithEstimateA
   // The per-owner queue limit.
   Daemon queue({"--max-queued-per-owner", "1", "--concurrency", "1"});
   auto queue_stub = queue.stub();
-  submit(*queue_stub, long_scenario());
+  // The first job must have left the queue before the second comes, or the
+  // second meets the limit itself (seen on a loaded machine).
+  const v1::Job running = submit(*queue_stub, long_scenario());
+  wait_for_state(*queue_stub, running.job_id(), v1::Job::RUNNING);
   const v1::Job waiting = submit(*queue_stub, small_scenario());
   wait_for_state(*queue_stub, waiting.job_id(), v1::Job::QUEUED);
   auto queue_ctx = context();

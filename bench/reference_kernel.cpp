@@ -99,10 +99,9 @@ struct Displacements {
 };
 
 // M(D, ox, oy, oz) for the eight diagonals, D = ox + 2 oy + 4 oz.
-#define LDEM_FOR_EACH_DIAGONAL(M)                                                     \
-  M(0, 0, 0, 0)                                                                       \
-  M(1, 1, 0, 0) M(2, 0, 1, 0) M(3, 1, 1, 0) M(4, 0, 0, 1) M(5, 1, 0, 1) M(6, 0, 1, 1) \
-      M(7, 1, 1, 1)
+#define LDEM_FOR_EACH_DIAGONAL(M) \
+  M(0, 0, 0, 0)                   \
+  M(1, 1, 0, 0) M(2, 0, 1, 0) M(3, 1, 1, 0) M(4, 0, 0, 1) M(5, 1, 0, 1) M(6, 0, 1, 1) M(7, 1, 1, 1)
 
 // Leapfrog on one row of n nodes starting at element o.
 inline void update(Nodes& nodes, std::size_t o, std::size_t n, double dt, const double* fx,

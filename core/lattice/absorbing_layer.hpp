@@ -9,7 +9,7 @@
 namespace ldem {
 
 /// The layer a scenario gets when it names none (measured in
-/// tests/core/boundaries/absorbing_test.cpp): thickness 1.5 P wavelengths of
+/// tests/core/lattice/absorbing_layer_test.cpp): thickness 1.5 P wavelengths of
 /// `ground` at `dominant_frequency` (Hz, > 0), peak_damping 6 times that
 /// frequency, exponent 2. It reflects 1.2 % of a normally incident P wave's
 /// amplitude and under 1 % of a Rayleigh wave's at 20 cells per wavelength.

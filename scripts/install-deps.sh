@@ -22,6 +22,8 @@ packages=(
   # XDMF readers for the sidecar test (replaces python3-vtk9, which has none)
   python3-paraview
   python3-h5py python3-numpy python3-matplotlib python3-grpcio python3-protobuf
+  # the Python package python/ldem: results as xarray objects, compare as a DataFrame
+  python3-xarray python3-pandas
 )
 
 missing=()

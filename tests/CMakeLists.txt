@@ -46,3 +46,14 @@ add_test(NAME python.submit_and_plot
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/submit_and_plot_test.sh
           $<TARGET_FILE:ldemd> ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR})
 set_tests_properties(python.submit_and_plot PROPERTIES LABELS client TIMEOUT 300)
+
+# The Python package python/ldem (tests/python/test_*.py, unittest): the client
+# against real daemons, the result readers on files the core wrote, the
+# connection settings against ldemctl's, and examples/python/barrier_study.py.
+foreach(name client results config examples)
+  add_test(NAME python.${name}
+    COMMAND /usr/bin/python3 -m unittest test_${name}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.${name} PROPERTIES LABELS client TIMEOUT 240 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;LDEMD=$<TARGET_FILE:ldemd>;LDEMCTL=$<TARGET_FILE:ldemctl>;LDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -24,6 +24,8 @@ packages=(
   python3-h5py python3-numpy python3-matplotlib python3-grpcio python3-protobuf
   # the Python package python/ldem: results as xarray objects, compare as a DataFrame
   python3-xarray python3-pandas
+  # its install test: pip into a venv over these packages
+  python3-venv python3-pip
 )
 
 missing=()

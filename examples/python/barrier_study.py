@@ -95,8 +95,9 @@ table.to_csv(csv_path, index=False)
 fig, (ax, peaks) = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
 ax.plot(table.x_prime_over_lambda_min, table.r_uz, "o-", ms=3)
 ax.axhline(1.0, color="0.5", lw=0.8)
+box = barrier.regions[0].box
 ax.set(xlabel="$x'/\\lambda_{min}$", ylabel="$r_{uz}$",
-       title=f"reduction ratio, barrier {barrier.regions[0].box.max.z - barrier.regions[0].box.min.z:g} m deep")
+       title=f"reduction ratio, barrier {box.max.z - box.min.z:g} m deep")
 ax.grid(alpha=0.3)
 for res, label in zip(results, ("without barrier", "with barrier")):
     peak = res.line("surface").peak("uz")

@@ -57,43 +57,58 @@ def read_port(path: str) -> int:
 
 class Daemon:
     """ldemd on 127.0.0.1 (port 0: the daemon picks one and writes it to
-    <data dir>/ldemd.port), worker-threads 1, in its own temporary directory."""
+    <data dir>/ldemd.port), worker-threads 1, in its own temporary directory;
+    restart() brings it back on the same port with the same data."""
 
     def __init__(self, *flags: str, config_text: str = ""):
         self.dir = tempfile.mkdtemp(prefix="ldem_py_")
         self.data_dir = os.path.join(self.dir, "data")
         self.log_path = os.path.join(self.dir, "ldemd.log")
-        args = [LDEMD, "--listen", "127.0.0.1:0", "--data-dir", self.data_dir,
-                "--worker-threads", "1", "--log-level", "warn", "--progress-interval", "0.05",
-                *flags]
+        self.args = ["--data-dir", self.data_dir, "--worker-threads", "1", "--log-level", "warn",
+                     "--progress-interval", "0.05", *flags]
         if config_text:
             config = os.path.join(self.dir, "ldemd.textproto")
             with open(config, "w", encoding="utf-8") as f:
                 f.write(config_text)
-            args += ["--config", config]
+            self.args += ["--config", config]
         self.log = open(self.log_path, "ab")
-        self.process = subprocess.Popen(args, stdout=self.log, stderr=self.log)
+        self.port = self._start("127.0.0.1:0")
+        self.address = f"127.0.0.1:{self.port}"
+
+    def _start(self, listen: str) -> int:
         port_file = os.path.join(self.data_dir, "ldemd.port")
+        if os.path.exists(port_file):
+            os.remove(port_file)
+        self.process = subprocess.Popen([LDEMD, "--listen", listen, *self.args],
+                                        stdout=self.log, stderr=self.log)
         deadline = time.monotonic() + 30
         while not read_port(port_file):
             if self.process.poll() is not None or time.monotonic() > deadline:
                 raise RuntimeError("ldemd did not start:\n" + self.read_log())
             time.sleep(0.05)
-        self.port = read_port(port_file)
-        self.address = f"127.0.0.1:{self.port}"
+        return read_port(port_file)
 
     def read_log(self) -> str:
         with open(self.log_path, encoding="utf-8", errors="replace") as f:
             return f.read()
 
-    def stop(self):
+    def _terminate(self):
         if self.process.poll() is None:
-            self.process.terminate()
+            self.process.terminate()  # graceful: running jobs checkpoint and go back to QUEUED
             try:
                 self.process.wait(timeout=30)
             except subprocess.TimeoutExpired:
                 self.process.kill()
                 self.process.wait()
+
+    def restart(self, down_for: float = 0.0):
+        self._terminate()
+        time.sleep(down_for)
+        if self._start(self.address) != self.port:
+            raise RuntimeError("ldemd came back on another port")
+
+    def stop(self):
+        self._terminate()
         self.log.close()
         shutil.rmtree(self.dir, ignore_errors=True)
 

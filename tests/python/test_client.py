@@ -274,6 +274,32 @@ class JobsTest(DaemonTestCase):
         self.assertIn(proxy.address + " (from server=)", str(caught.exception))
 
 
+class RestartTest(DaemonTestCase):
+    # Checkpoints often, so that the restarted attempt resumes from one.
+    daemon_flags = ("--checkpoint-interval", "0.2")
+
+    def test_watch_and_wait_go_on_across_a_daemon_restart(self):
+        c = self.client(retry_for=60)
+        job = c.submit(slow_scenario(end_time=1.2))
+        watch = c.watch(job.id)
+        sequences, states = [], []
+        for event in watch:
+            sequences.append(event.sequence)
+            if event.WhichOneof("kind") == "state_change":
+                states.append((ldem.client.State.Name(event.state_change.state),
+                               event.state_change.attempt))
+            if len(states) == 2 and event.WhichOneof("kind") == "progress":
+                threading.Thread(target=self.daemon.restart, args=(0.5,)).start()
+                states.append(("restart", 0))
+        self.assertEqual(sequences, list(range(1, len(sequences) + 1)))
+        self.assertGreaterEqual(watch.reconnects, 1)
+        # Re-queued by the shutdown, then run again as attempt 2.
+        self.assertEqual(states[:3], [("QUEUED", 0), ("RUNNING", 1), ("restart", 0)])
+        self.assertIn(("QUEUED", 1), states[3:])
+        self.assertEqual(states[-2:], [("RUNNING", 2), ("SUCCEEDED", 2)])
+        self.assertEqual(job.wait().attempt, 2)
+
+
 class LimitsTest(DaemonTestCase):
     # A node limit between the small scenario's 351 nodes and the slow one's;
     # workers with too little memory to run, tried once.

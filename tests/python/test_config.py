@@ -117,6 +117,8 @@ class SameAsLdemctl(unittest.TestCase):
         self.write("loose", "t\n", mode=0o644)
         self.config("token_file = ~/loose\n")
         code, _, err = self.ldemctl(self.env)
+        self.assertEqual(code, 0)
+        self.assertIn("can be read by other users", err)
         s = ldem.resolve_connection(env=self.env)
         self.assertEqual(len(s.warnings), 1)
         self.assertIn("can be read by other users", s.warnings[0])

@@ -107,6 +107,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", model.status().to_string().c_str());
     return 1;
   }
+  const auto prepared = ldem::prepare(model.value());  // for the step count
+  if (!prepared.ok()) {
+    std::fprintf(stderr, "%s\n", prepared.status().to_string().c_str());
+    return 1;
+  }
   fs::create_directories(directory);
   const fs::path checkpoint = fs::path(directory) / "bench.ckpt";
   const fs::path output = fs::path(directory) / "bench.h5";
@@ -137,7 +142,7 @@ int main(int argc, char** argv) {
         "\"checkpoint_bytes\": %llu, \"write_seconds\": %.4f, \"resume_seconds\": %.4f, "
         "\"threads\": %d}\n",
         model->name.c_str(), static_cast<unsigned long long>(step),
-        static_cast<unsigned long long>(model->report.steps),
+        static_cast<unsigned long long>(prepared->time_step.steps),
         static_cast<unsigned long long>(model->report.nodes),
         static_cast<unsigned long long>(fs::file_size(checkpoint)), observer.write_seconds,
         resumed - baseline, threads);

@@ -23,15 +23,16 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/scenario_file.hpp"
 #include "lattice/absorbing_layer.hpp"
+#include "lattice/bar_strength.hpp"
 #include "model/validate.hpp"
 #include "reference_kernel.hpp"
 #include "run/run.hpp"
 #include "solver/simulation.hpp"
-#include "solver/stable_step.hpp"
 
 namespace {
 
@@ -74,9 +75,18 @@ Model sim1_like(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz, bool linea
   const ldem::LatticeGrid g(nx, ny, nz);
   m.report.nodes = g.node_count();
   m.report.bars = g.bar_count();
-  m.report.dt =
-      0.9 * 0.6 * 0.5 / std::sqrt(0.33e9 / 1750);  // below the limit; speed does not depend on it
   return m;
+}
+
+// The lattice and a step below the stability limit (the speed does not
+// depend on it), without prepare()'s checks and stability estimate: the
+// kernel cases time the steps only.
+ldem::Prepared sim1_like_prepared(const Model& m) {
+  ldem::Prepared p;
+  p.lattice = ldem::assemble(m);
+  ldem::assign_bar_strengths(m, p.lattice);
+  p.time_step.dt = 0.9 * 0.6 * 0.5 / std::sqrt(0.33e9 / 1750);
+  return p;
 }
 
 void print_kernel_record(const Case& c, std::uint64_t nodes, std::uint64_t bars,
@@ -100,7 +110,7 @@ void run_reference_case(const Case& c) {
 // Times the step loop: median seconds per step over repetitions.
 void run_kernel_case(const Case& c) {
   Model m = sim1_like(c.nx, c.ny, c.nz, c.variant == "elastic-linear", c.variant == "damage");
-  auto sim = ldem::Simulation::create(m, {c.threads});
+  auto sim = ldem::Simulation::create(m, sim1_like_prepared(m), {c.threads});
   if (!sim.ok()) {
     std::fprintf(stderr, "%s\n", sim.status().to_string().c_str());
     std::exit(1);
@@ -136,6 +146,11 @@ void run_e2e_case(const Case& c) {
     std::fprintf(stderr, "%s\n", model.status().to_string().c_str());
     std::exit(1);
   }
+  auto prepared = ldem::prepare(model.value());
+  if (!prepared.ok()) {
+    std::fprintf(stderr, "%s\n", prepared.status().to_string().c_str());
+    std::exit(1);
+  }
   const auto t_validated = Clock::now();
   const auto path =
       std::filesystem::temp_directory_path() / ("ldem_bench_" + std::to_string(getpid()) + ".h5");
@@ -144,7 +159,7 @@ void run_e2e_case(const Case& c) {
   request.model = &model.value();
   request.output = path;
   request.threads = c.threads;
-  auto out = ldem::run(request, quiet);
+  auto out = ldem::run(request, std::move(prepared).value(), quiet);
   const double total = std::chrono::duration<double>(Clock::now() - t0).count();
   std::filesystem::remove(path);
   if (!out.ok()) std::exit(1);

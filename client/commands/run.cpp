@@ -3,6 +3,7 @@
 #include <csignal>
 #include <cstdio>
 #include <stop_token>
+#include <utility>
 
 #include "commands/commands.hpp"
 #include "commands/scenario_input.hpp"
@@ -39,10 +40,13 @@ void add_run_command(CLI::App& app, const GlobalOptions& global, int& exit_code)
   cmd->add_option("--threads", options->threads, "OpenMP threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([options, &global, &exit_code] {
-    const auto model = load_and_validate(options->scenario, global, exit_code);
+    auto model = load_and_prepare(options->scenario, global, exit_code);
     if (!model) return;
     const bool human = global.format != "json";
-    if (human && !global.quiet) std::fprintf(stderr, "%s", format_report(*model).c_str());
+    if (human && !global.quiet) {
+      const ModelReport report = prepared_report(model->model, model->prepared);
+      std::fprintf(stderr, "%s", format_report(model->model, report).c_str());
+    }
 
     ProgressDisplay display(stderr, global.quiet || !human);
     std::stop_source stop;
@@ -50,10 +54,10 @@ void add_run_command(CLI::App& app, const GlobalOptions& global, int& exit_code)
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);
     RunRequest request;
-    request.model = &*model;
+    request.model = &model->model;
     request.output = options->output;
     request.threads = options->threads;
-    auto outcome = run(request, display, stop.get_token());
+    auto outcome = run(request, std::move(model->prepared), display, stop.get_token());
     display.finish();
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);

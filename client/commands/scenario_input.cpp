@@ -77,4 +77,17 @@ std::optional<Model> load_and_validate(const std::filesystem::path& path,
   return std::move(model).value();
 }
 
+std::optional<PreparedModel> load_and_prepare(const std::filesystem::path& path,
+                                              const GlobalOptions& global, int& exit_code) {
+  auto model = load_and_validate(path, global, exit_code);
+  if (!model) return std::nullopt;
+  auto prepared = prepare(*model);
+  if (!prepared.ok()) {
+    print_status(prepared.status(), global);
+    exit_code = exit_code_for(prepared.status());
+    return std::nullopt;
+  }
+  return PreparedModel{*std::move(model), std::move(prepared).value()};
+}
+
 }  // namespace ldem::cli

@@ -10,6 +10,7 @@
 #include "commands/commands.hpp"
 #include "common/status.hpp"
 #include "model/model.hpp"
+#include "solver/prepare.hpp"
 
 namespace ldem::cli {
 
@@ -17,6 +18,16 @@ namespace ldem::cli {
 /// (JSON on stdout under `-o json`); `exit_code` is set on failure.
 std::optional<Model> load_and_validate(const std::filesystem::path& path,
                                        const GlobalOptions& global, int& exit_code);
+
+struct PreparedModel {
+  Model model;
+  Prepared prepared;
+};
+
+/// load_and_validate() and then prepare(): the model with its lattice and
+/// time step, or nullopt after printing every problem as above.
+std::optional<PreparedModel> load_and_prepare(const std::filesystem::path& path,
+                                              const GlobalOptions& global, int& exit_code);
 
 /// Prints a failed status for people, or as a JSON object on stdout.
 void print_status(const Status& status, const GlobalOptions& global);

@@ -42,8 +42,7 @@ void print_json_report(const ReportFacts& r) {
       warnings.c_str());
 }
 
-ReportFacts facts_of(const Model& m) {
-  const ModelReport& r = m.report;
+ReportFacts facts_of(const Model& m, const ModelReport& r) {
   return {m.name,    r.cells, r.nodes,    r.bars,       r.memory_estimate_bytes,
           r.steps,   r.dt,    r.dt_limit, r.lambda_min, r.cells_per_wavelength,
           r.warnings};
@@ -65,12 +64,14 @@ ReportFacts facts_of(const std::string& name, const v1::ValidationReport& report
 }
 
 void validate_here(const ValidateOptions& options, const GlobalOptions& global, int& exit_code) {
-  const auto model = load_and_validate(options.scenario, global, exit_code);
-  if (!model) return;
+  const auto prepared = load_and_prepare(options.scenario, global, exit_code);
+  if (!prepared) return;
+  const ModelReport report = prepared_report(prepared->model, prepared->prepared);
   if (global.json()) {
-    print_json_report(facts_of(*model));
+    print_json_report(facts_of(prepared->model, report));
   } else if (!global.quiet) {
-    std::printf("%s: valid\n%s", options.scenario.c_str(), format_report(*model).c_str());
+    std::printf("%s: valid\n%s", options.scenario.c_str(),
+                format_report(prepared->model, report).c_str());
   }
   exit_code = kExitOk;
 }

@@ -144,14 +144,17 @@ struct OutputsModel {
   std::vector<double> snapshot_times;  // s, sorted
 };
 
-/// What validation derived and warned about, for the user to see.
+/// What validation derived and warned about, for the user to see and the
+/// result file to record.
 struct ModelReport {
   std::uint64_t cells = 0, nodes = 0, bars = 0;
   std::uint64_t memory_estimate_bytes = 0;
-  double dt = 0;            // s: the step the run will use
-  double dt_limit = 0;      // s: 2 / omega_max of the assembled lattice
-  std::uint64_t steps = 0;  // ceil(end_time / dt)
-  double lambda_min = 0;    // m: slowest Rayleigh speed / highest frequency of the excitations
+  /// A record of prepare()'s TimeStep (prepared_report()); zero after
+  /// validate(). The solver reads the TimeStep, never these.
+  double dt = 0;        // s
+  double dt_limit = 0;  // s
+  std::uint64_t steps = 0;
+  double lambda_min = 0;  // m: slowest Rayleigh speed / highest frequency of the excitations
   double cells_per_wavelength = 0;
   double highest_frequency = 0;  // Hz: of the excitations' time functions (0 if none has one)
   /// Per damageable material, what Eq. 7-13 derive (SPEC 4: printed so users see them).

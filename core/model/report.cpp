@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Plain-text rendering of ModelReport; the numbers come from validate().
+// Plain-text rendering of ModelReport; the numbers come from validate() and
+// prepare().
 #include "model/report.hpp"
 
 #include <cstdarg>
@@ -20,8 +21,9 @@ namespace {
 
 }  // namespace
 
-std::string format_report(const Model& model) {
-  const ModelReport& r = model.report;
+std::string format_report(const Model& model) { return format_report(model, model.report); }
+
+std::string format_report(const Model& model, const ModelReport& r) {
   const DomainModel& d = model.domain;
   std::string out;
   out += "scenario " + model.name + "\n";

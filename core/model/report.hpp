@@ -15,5 +15,7 @@ namespace ldem {
 /// per wavelength and the warnings. Ends with a newline. The layout is for
 /// reading, not parsing; scripts should read the ModelReport fields.
 std::string format_report(const Model& model);
+/// The same with `report` in place of model.report (prepared_report()'s).
+std::string format_report(const Model& model, const ModelReport& report);
 
 }  // namespace ldem

@@ -23,7 +23,7 @@ namespace ldem {
 ///
 /// The checks that need the assembled lattice (the stability limit against
 /// `time.fixed_dt`, prescribed displacements on held DOFs, a model where
-/// nothing can move) run only when every other check passed.
+/// nothing can move) are prepare()'s (solver/prepare.hpp).
 ///
 /// On success the Model holds the scenario in plain SI structs:
 /// `cell_material` filled from the regions (later regions win, ground
@@ -31,11 +31,12 @@ namespace ldem {
 /// DAMPING_CONVENTION_PAPER_EQ6, SPEC 4), defaults applied
 /// (safety_factor 0.9, energy_interval end_time / 1000, release_time the time
 /// function's end), snapshot times sorted, `scenario_text` the canonical text
-/// format, and `report` the derived counts, memory estimate, dt limit, dt,
-/// steps, lambda_min, cells per wavelength and warnings.
+/// format, and `report` what follows from the fields and the grid: counts,
+/// memory estimate, lambda_min, cells per wavelength, the damage constants
+/// and warnings (its time step is left to prepare()).
 ///
-/// Cost: assembles the lattice and runs the stability estimate once, so time
-/// and memory grow with the model (about a run's state size).
+/// Cost: proportional to the number of cells (the cell material map), not
+/// to the lattice: cheap enough for an admission check.
 Result<Model> validate(const v1::Scenario& scenario);
 
 /// The most nodes a scenario may have (a hard cap of the lattice's 32-bit

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <memory>
 #include <optional>
+#include <utility>
 
 #include "analysis/derive_products.hpp"
 #include "io/result_writer.hpp"
@@ -21,17 +22,27 @@
 namespace ldem {
 
 Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::stop_token stop) {
+  if (request.threads > 0) omp_set_num_threads(request.threads);
+  Result<Prepared> prepared = prepare(*request.model);
+  if (!prepared.ok()) return prepared.status();
+  return run(request, std::move(prepared).value(), observer, stop);
+}
+
+Result<RunOutcome> run(const RunRequest& request, Prepared prepared, RunObserver& observer,
+                       std::stop_token stop) {
   using Clock = std::chrono::steady_clock;
-  const Model& model = *request.model;
   const auto start = Clock::now();
   auto logger = spdlog::get("ldem.core");
   if (!logger) logger = spdlog::default_logger();
+  // The result file and the checkpoints record the time step with the report.
+  Model model = *request.model;
+  model.report = prepared_report(model, prepared);
   for (const std::string& w : model.report.warnings) observer.on_warning(w);
 
-  auto created = Simulation::create(model, {request.threads});
+  auto created = Simulation::create(model, std::move(prepared), {request.threads});
   if (!created.ok()) return created.status();
   Simulation& sim = *created.value();
-  const std::uint64_t steps = model.report.steps;
+  const std::uint64_t steps = sim.time_step().steps;
 
   std::unique_ptr<ResultWriter> writer;
   if (!request.output.empty()) {
@@ -124,7 +135,7 @@ Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::st
 
   RunOutcome out;
   out.info.dt = sim.dt();
-  out.info.dt_limit = model.report.dt_limit;
+  out.info.dt_limit = sim.time_step().limit;
   out.info.steps = steps;
   out.info.end_time = sim.time();
   out.info.threads = omp_get_max_threads();

@@ -11,6 +11,7 @@
 #include "common/status.hpp"
 #include "model/model.hpp"
 #include "recorders/records.hpp"
+#include "solver/prepare.hpp"
 
 namespace ldem {
 
@@ -68,7 +69,8 @@ struct RunOutcome {
   std::filesystem::path result_path;  // empty when no file was asked for
 };
 
-/// Runs the model to its end time. The result file appears only complete;
+/// Prepares the model (prepare(), whose problems it returns) and runs it to
+/// its end time. The result file appears only complete;
 /// on error or cancellation (kCancelled) nothing is left at `output`.
 ///
 /// Checkpoints (docs/checkpoints.md): with `checkpoint.path` and a positive
@@ -82,5 +84,11 @@ struct RunOutcome {
 /// kDataLoss (reason CHECKPOINT_CORRUPT), one of another scenario or format
 /// kFailedPrecondition (CHECKPOINT_MISMATCH, CHECKPOINT_VERSION).
 Result<RunOutcome> run(const RunRequest& request, RunObserver& observer, std::stop_token stop = {});
+
+/// The same for a model prepared already (`prepared` from prepare(*request.model),
+/// which the run takes): the front ends that show prepare()'s report first
+/// build the lattice once.
+Result<RunOutcome> run(const RunRequest& request, Prepared prepared, RunObserver& observer,
+                       std::stop_token stop = {});
 
 }  // namespace ldem

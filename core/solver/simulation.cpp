@@ -11,10 +11,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <tuple>
 #include <utility>
 
-#include "lattice/bar_strength.hpp"
 #include "solver/damage_update.hpp"
 #include "solver/lattice_kernel.hpp"
 
@@ -85,23 +85,21 @@ bool Simulation::prescribed_active(const PrescribedDof& p, double t_next) {
   return t_next >= p.start_time * (1 - 1e-12) && t_next <= p.release_time * (1 + 1e-12);
 }
 
-Simulation::Simulation(const Model& model, Lattice lattice)
-    : model_(model), lattice_(std::move(lattice)) {}
+Simulation::Simulation(const Model& model, Lattice lattice, const TimeStep& time_step)
+    : model_(model), lattice_(std::move(lattice)), time_step_(time_step) {}
 
-Result<std::unique_ptr<Simulation>> Simulation::create(const Model& model,
+Result<std::unique_ptr<Simulation>> Simulation::create(const Model& model, Prepared prepared,
                                                        const SimulationOptions& options) {
-  if (!(model.report.dt > 0)) {
-    return Status(StatusCode::kFailedPrecondition, "model has no time step: validate it first");
+  if (!(prepared.time_step.dt > 0)) {
+    return Status(StatusCode::kFailedPrecondition, "model has no time step: prepare it first");
   }
   if (options.threads > 0) omp_set_num_threads(options.threads);
-  Lattice lattice = assemble(model);
-  assign_bar_strengths(model, lattice);
-  std::unique_ptr<Simulation> sim(new Simulation(model, std::move(lattice)));
-  sim->dt_ = model.report.dt;
+  std::unique_ptr<Simulation> sim(
+      new Simulation(model, std::move(prepared.lattice), prepared.time_step));
   const LatticeGrid& g = sim->lattice_.grid;
-  set_up_coefficients(sim->lattice_.corners, g, sim->lattice_.dashpots, sim->dt_,
+  set_up_coefficients(sim->lattice_.corners, g, sim->lattice_.dashpots, sim->time_step_.dt,
                       sim->corner_coefficients_);
-  set_up_coefficients(sim->lattice_.centres, g, {}, sim->dt_, sim->centre_coefficients_);
+  set_up_coefficients(sim->lattice_.centres, g, {}, sim->time_step_.dt, sim->centre_coefficients_);
   // The coefficients hold all the time loop needs of the damping and the
   // held DOFs; freeing those tables before the state is allocated takes 19
   // bytes a node off the peak.
@@ -133,12 +131,12 @@ void Simulation::compute_step() {
   // Damage first: the force sweep of step n uses the secant stiffness at u^n.
   ledger_.fracture += update_damage(lattice_, state_, model_.geometry);
   const StepDissipation dissipated = integrate_step(
-      lattice_, corner_coefficients_, centre_coefficients_, state_, dt_, model_.geometry);
+      lattice_, corner_coefficients_, centre_coefficients_, state_, time_step_.dt, model_.geometry);
   ledger_.damping += dissipated.damping;
   ledger_.absorbed += dissipated.absorbed;
   const double t = time();
   apply_forces(t);
-  apply_prescribed(t + dt_);
+  apply_prescribed(t + time_step_.dt);
   absorb_in_dashpots();
 }
 
@@ -153,7 +151,8 @@ void Simulation::commit_step() {
 void Simulation::apply_forces(double t) {
   for (std::size_t i = 0; i < loads_.forced.size(); ++i) {
     const ForcedDof& f = loads_.forced[i];
-    if (f.prescribed >= 0 && prescribed_active(loads_.prescribed[f.prescribed], t + dt_)) continue;
+    if (f.prescribed >= 0 && prescribed_active(loads_.prescribed[f.prescribed], t + time_step_.dt))
+      continue;
     double force = 0;
     for (const ForcedDof::Term& term : f.terms) {
       force += term.weight * model_.excitations[term.excitation].value(t);
@@ -165,8 +164,8 @@ void Simulation::apply_forces(double t) {
     const double v_free = s.v[f.dof.axis][f.dof.slot];
     const double v_new = v_free + c.b_of(f.dof.axis, f.dof.slot) * force;
     s.v[f.dof.axis][f.dof.slot] = v_new;
-    s.u_next[f.dof.axis][f.dof.slot] = s.u[f.dof.axis][f.dof.slot] + dt_ * v_new;
-    ledger_.external_work += force * dt_ * 0.5 * (v_old + v_new);
+    s.u_next[f.dof.axis][f.dof.slot] = s.u[f.dof.axis][f.dof.slot] + time_step_.dt * v_new;
+    ledger_.external_work += force * time_step_.dt * 0.5 * (v_old + v_new);
     correct_dissipation(c, f.dof.slot, v_old, v_free, v_new);
   }
 }
@@ -183,11 +182,11 @@ void Simulation::apply_prescribed(double t_next) {
     const double target = ex.amplitude * ex.value(t_next);
     const double v_old = prescribed_v_old_[i];
     const double v_free = s.v[p.dof.axis][p.dof.slot];
-    const double v_new = (target - s.u[p.dof.axis][p.dof.slot]) / dt_;
+    const double v_new = (target - s.u[p.dof.axis][p.dof.slot]) / time_step_.dt;
     const double reaction = (v_new - v_free) / c.b_of(p.dof.axis, p.dof.slot);
     s.v[p.dof.axis][p.dof.slot] = v_new;
-    s.u_next[p.dof.axis][p.dof.slot] = s.u[p.dof.axis][p.dof.slot] + dt_ * v_new;
-    ledger_.external_work += reaction * dt_ * 0.5 * (v_old + v_new);
+    s.u_next[p.dof.axis][p.dof.slot] = s.u[p.dof.axis][p.dof.slot] + time_step_.dt * v_new;
+    ledger_.external_work += reaction * time_step_.dt * 0.5 * (v_old + v_new);
     correct_dissipation(c, p.dof.slot, v_old, v_free, v_new);
   }
 }
@@ -205,7 +204,7 @@ void Simulation::absorb_in_dashpots() {
   for (std::size_t i = 0; i < lattice_.dashpots.size(); ++i) {
     const Dashpot& d = lattice_.dashpots[i];
     const double v_mid = 0.5 * (dashpot_v_old_[i] + state_.corners.v[d.axis][d.slot]);
-    ledger_.absorbed += d.coefficient * dt_ * v_mid * v_mid;
+    ledger_.absorbed += d.coefficient * time_step_.dt * v_mid * v_mid;
   }
 }
 

@@ -8,6 +8,7 @@
 #include "common/status.hpp"
 #include "lattice/lattice.hpp"
 #include "loads/nodal_loads.hpp"
+#include "solver/prepare.hpp"
 #include "solver/state.hpp"
 
 namespace ldem {
@@ -26,9 +27,9 @@ struct SimulationOptions {
 
 class Simulation {
  public:
-  /// Assembles the model's lattice and sets up the step; the model must come
-  /// from validate(), whose report holds the time step.
-  static Result<std::unique_ptr<Simulation>> create(const Model& model,
+  /// Sets up the step of `model` (lent; it must outlive the simulation) on
+  /// its prepared lattice and time step (prepare(model)), which it takes.
+  static Result<std::unique_ptr<Simulation>> create(const Model& model, Prepared prepared,
                                                     const SimulationOptions& options);
 
   /// Computes step n -> n+1: afterwards state().u still holds u^n,
@@ -46,9 +47,10 @@ class Simulation {
   const EnergyLedger& ledger() const { return ledger_; }
   /// Replaces the ledger's integrals (a resumed run).
   void set_ledger(const EnergyLedger& ledger) { ledger_ = ledger; }
-  double dt() const { return dt_; }
+  double dt() const { return time_step_.dt; }
+  const TimeStep& time_step() const { return time_step_; }
   std::uint64_t step_index() const { return state_.step; }
-  double time() const { return double(state_.step) * dt_; }
+  double time() const { return double(state_.step) * time_step_.dt; }
 
   /// 1/2 sum m |v|^2 (J) of the current velocities.
   double kinetic_energy() const;
@@ -56,7 +58,7 @@ class Simulation {
   double mixed_elastic_energy() const;
 
  private:
-  Simulation(const Model& model, Lattice lattice);
+  Simulation(const Model& model, Lattice lattice, const TimeStep& time_step);
   /// Whether a prescribed displacement still drives its DOF at t_{n+1}.
   static bool prescribed_active(const PrescribedDof& p, double t_next);
   void apply_forces(double t);
@@ -71,7 +73,7 @@ class Simulation {
   State state_;
   NodeCoefficients corner_coefficients_, centre_coefficients_;
   EnergyLedger ledger_;
-  double dt_ = 0;
+  TimeStep time_step_;
   // v^{n-1/2} of the DOFs that loads and dashpots touch, saved before the sweep.
   std::vector<double> forced_v_old_, prescribed_v_old_, dashpot_v_old_;
 };

@@ -3,11 +3,12 @@
 // tests do not depend on the scenario validator (which has its own tests).
 #pragma once
 
-#include <cmath>
+#include <stdexcept>
+#include <utility>
 
 #include "lattice/lattice.hpp"
 #include "model/model.hpp"
-#include "solver/stable_step.hpp"
+#include "solver/prepare.hpp"
 
 namespace ldem::testing {
 
@@ -29,16 +30,12 @@ inline Model box_model(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz, dou
   return m;
 }
 
-/// Fills the parts of the report the solver needs: dt from the stability
-/// estimate (or the fixed step) and the step count for `end_time`.
-inline void derive_time_step(Model& m) {
-  const LatticeGrid g(m.domain.nx, m.domain.ny, m.domain.nz);
-  m.report.cells = g.cell_count();
-  m.report.nodes = g.node_count();
-  m.report.bars = g.bar_count();
-  m.report.dt_limit = estimate_stability(assemble(m)).dt_limit;
-  m.report.dt = m.fixed_dt ? *m.fixed_dt : m.safety_factor * m.report.dt_limit;
-  m.report.steps = std::uint64_t(std::ceil(m.end_time / m.report.dt - 1e-9));
+/// prepare() of a model built in code; one that fails its checks throws,
+/// which fails the test.
+inline Prepared prepared(const Model& m) {
+  Result<Prepared> p = prepare(m);
+  if (!p.ok()) throw std::runtime_error("prepare: " + p.status().to_string());
+  return std::move(p).value();
 }
 
 }  // namespace ldem::testing

@@ -21,6 +21,7 @@
 #include "lattice/lattice.hpp"
 #include "model/validate.hpp"
 #include "run/run.hpp"
+#include "solver/prepare.hpp"
 #include "support/hdf5_compare.hpp"
 
 namespace ldem {
@@ -106,6 +107,10 @@ Model model_of(const std::string& text) {
   EXPECT_TRUE(scenario.ok()) << scenario.status().to_string();
   Result<Model> model = validate(scenario.value());
   EXPECT_TRUE(model.ok()) << model.status().to_string();
+  // The report with the time step, as the run records it.
+  const Result<Prepared> prepared = prepare(model.value());
+  EXPECT_TRUE(prepared.ok()) << prepared.status().to_string();
+  model->report = prepared_report(model.value(), prepared.value());
   return std::move(model).value();
 }
 

@@ -37,9 +37,9 @@ struct Measured {
 };
 
 // v of one DOF at every step.
-std::vector<double> run_and_probe(const Model& m, const NodeRef& node, int axis,
+std::vector<double> run_and_probe(const Model& m, Prepared prepared, const NodeRef& node, int axis,
                                   std::uint64_t steps, int threads, Measured* measured = nullptr) {
-  auto created = Simulation::create(m, {threads});
+  auto created = Simulation::create(m, std::move(prepared), {threads});
   if (!created.ok()) {
     ADD_FAILURE() << created.status().to_string();
     return {};
@@ -110,18 +110,20 @@ Measured p_wave_reflection(LayerFor layer_for) {
   test.absorbing_layer = chosen;
   const double ref_depth = depth + window * v_p / 2 + 20;
   Model reference = column(ref_depth);
-  testing::derive_time_step(test);
-  testing::derive_time_step(reference);
-  test.report.dt = reference.report.dt = std::min(test.report.dt, reference.report.dt);
-  const auto steps = std::uint64_t(window / test.report.dt);
+  Prepared test_prepared = testing::prepared(test),
+           reference_prepared = testing::prepared(reference);
+  const double dt = std::min(test_prepared.time_step.dt, reference_prepared.time_step.dt);
+  test_prepared.time_step.dt = reference_prepared.time_step.dt = dt;
+  const auto steps = std::uint64_t(window / dt);
   const auto probe_k = [&](const Model& m) {
     return std::uint32_t(std::lround((m.domain.nz * kCell - probe_depth) / kCell));
   };
   Measured out;
-  const std::vector<double> vt =
-      run_and_probe(test, {NodeKind::Corner, 1, 1, probe_k(test)}, 2, steps, 1, &out);
+  const std::vector<double> vt = run_and_probe(
+      test, std::move(test_prepared), {NodeKind::Corner, 1, 1, probe_k(test)}, 2, steps, 1, &out);
   const std::vector<double> vr =
-      run_and_probe(reference, {NodeKind::Corner, 1, 1, probe_k(reference)}, 2, steps, 1);
+      run_and_probe(reference, std::move(reference_prepared),
+                    {NodeKind::Corner, 1, 1, probe_k(reference)}, 2, steps, 1);
   out.reflection = compare(vt, vr);
   out.layer_wavelengths = test.absorbing_layer.thickness / wavelength;
   return out;
@@ -162,16 +164,19 @@ Measured rayleigh_reflection(LayerFor layer_for) {
   const double ref_length = (reach + probe_x) / 2 + 5;
   const double ref_depth = std::sqrt(reach * reach / 4 - probe_x * probe_x / 4) + 5;
   Model reference = slab(ref_length, ref_depth);
-  testing::derive_time_step(test);
-  testing::derive_time_step(reference);
-  test.report.dt = reference.report.dt = std::min(test.report.dt, reference.report.dt);
-  const auto steps = std::uint64_t(window / test.report.dt);
+  Prepared test_prepared = testing::prepared(test),
+           reference_prepared = testing::prepared(reference);
+  const double dt = std::min(test_prepared.time_step.dt, reference_prepared.time_step.dt);
+  test_prepared.time_step.dt = reference_prepared.time_step.dt = dt;
+  const auto steps = std::uint64_t(window / dt);
   const auto probe = [&](const Model& m) {
     return NodeRef{NodeKind::Corner, std::uint32_t(std::lround(probe_x / kCell)), 0, m.domain.nz};
   };
   Measured out;
-  const std::vector<double> vt = run_and_probe(test, probe(test), 2, steps, 2, &out);
-  const std::vector<double> vr = run_and_probe(reference, probe(reference), 2, steps, 2);
+  const std::vector<double> vt =
+      run_and_probe(test, std::move(test_prepared), probe(test), 2, steps, 2, &out);
+  const std::vector<double> vr =
+      run_and_probe(reference, std::move(reference_prepared), probe(reference), 2, steps, 2);
   out.reflection = compare(vt, vr);
   out.layer_wavelengths = test.absorbing_layer.thickness / wavelength;
   return out;

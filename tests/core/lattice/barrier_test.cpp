@@ -60,7 +60,7 @@ std::vector<double> peak_uz(const LineRecord& line) {
 
 TEST(Barrier, OfTheGroundsOwnMaterialChangesNothing) {
   Model without = slab();
-  testing::derive_time_step(without);
+  without.fixed_dt = testing::prepared(without).time_step.dt;  // the same step for both
   Model with = without;
   with.materials.push_back({"same_as_ground", 0.33e9, 0.25, 1750, 0.0});
   assign(with, 1, 10.0, 10.5, 8.0, 12.0);
@@ -73,12 +73,10 @@ TEST(Barrier, OfTheGroundsOwnMaterialChangesNothing) {
 }
 
 TEST(Barrier, StiffBarrierReducesThePeakDisplacementJustBehindIt) {
-  Model without = slab();
-  testing::derive_time_step(without);
+  const Model without = slab();
   Model with = slab();
   with.materials.push_back({"concrete", 11.3e9, 0.25, 2397.5, 0.0});
   assign(with, 1, 10.0, 10.5, 7.0, 12.0);  // 5 m deep, 0.5 m wide, at x = 10 m
-  testing::derive_time_step(with);
   const std::vector<double> a = peak_uz(run_in_memory(without).records.lines[0]);
   const std::vector<double> b = peak_uz(run_in_memory(with).records.lines[0]);
   // Points 1..4 are 0.5..2 m behind the barrier's far face.
@@ -106,7 +104,6 @@ TEST(Interface, PWaveReflectsAndTransmitsWithTheImpedanceContrast) {
   m.outputs.probes.push_back({"above", {0.5, 0.5, 75.0}});  // 25 m above the interface
   m.outputs.probes.push_back({"below", {0.5, 0.5, 25.0}});  // 25 m below it
   m.end_time = 0.25;
-  testing::derive_time_step(m);
   const RunOutcome out = run_in_memory(m);
   const double v1 = m.materials[0].p_wave_speed();
   // At "above": the incident pulse peaks at 0.05 + 25/v1 s, the reflection 50/v1 s later.

@@ -35,17 +35,15 @@ TEST(RemovedCells, ABoxWithItsEndRemovedMovesExactlyLikeTheShorterBox) {
       {"push", 2e4, TimeFunction(Ricker{60, 0.02}), PointForceTarget{{1.0, 1.0, 2.5}, Axis::X}});
   shorter.fixed_dt = 2e-4;
   shorter.end_time = 0.05;
-  testing::derive_time_step(shorter);
   Model longer = shorter;
   longer.domain.nx = 8;
   longer.cell_material.assign(8 * 4 * 5, 0);
   longer = with_removed_cells(longer, 5);
-  testing::derive_time_step(longer);
 
-  auto a = Simulation::create(shorter, {});
-  auto b = Simulation::create(longer, {});
+  auto a = Simulation::create(shorter, testing::prepared(shorter), {});
+  auto b = Simulation::create(longer, testing::prepared(longer), {});
   ASSERT_TRUE(a.ok() && b.ok());
-  for (std::uint64_t n = 0; n < shorter.report.steps; ++n) {
+  for (std::uint64_t n = 0; n < a.value()->time_step().steps; ++n) {
     for (auto* s : {a.value().get(), b.value().get()}) {
       s->compute_step();
       s->commit_step();

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// validate(): a valid scenario gives the expected Model and derived report; each
-// kind of invalid scenario is rejected with a violation at the field's path.
+// validate() and prepare(): a valid scenario gives the expected Model and
+// derived report; each kind of invalid scenario is rejected with a violation
+// at the field's path, whichever of the two finds it.
 #include "model/validate.hpp"
 
 #include <gtest/gtest.h>
@@ -13,8 +14,9 @@
 
 #include "io/scenario_file.hpp"
 #include "lattice/lattice_grid.hpp"
+#include "lattice/memory_estimate.hpp"
 #include "model/report.hpp"
-#include "solver/memory_estimate.hpp"
+#include "solver/prepare.hpp"
 
 namespace ldem {
 namespace {
@@ -43,6 +45,17 @@ std::string sci(double v) {
   return buf;
 }
 
+// validate() and then prepare(): every check a scenario must pass before a
+// run, the lattice's included, with the report completed.
+Result<Model> checked(const v1::Scenario& s) {
+  Result<Model> m = validate(s);
+  if (!m.ok()) return m;
+  const Result<Prepared> p = prepare(m.value());
+  if (!p.ok()) return p.status();
+  m->report = prepared_report(m.value(), p.value());
+  return m;
+}
+
 bool has_warning_containing(const Model& model, const std::string& text) {
   for (const std::string& w : model.report.warnings) {
     if (w.find(text) != std::string::npos) {
@@ -53,7 +66,7 @@ bool has_warning_containing(const Model& model, const std::string& text) {
 }
 
 TEST(Validate, SmallValidScenarioGivesTheExpectedDerivedCounts) {
-  const Result<Model> model = validate(small_valid());
+  const Result<Model> model = checked(small_valid());
   ASSERT_TRUE(model.ok()) << model.status().to_string();
   const ModelReport& r = model->report;
   EXPECT_EQ(r.cells, 120u);
@@ -73,7 +86,7 @@ TEST(Validate, SmallValidScenarioGivesTheExpectedDerivedCounts) {
 }
 
 TEST(Validate, CopiesTheScenarioIntoThePlainModel) {
-  const Result<Model> result = validate(small_valid());
+  const Result<Model> result = checked(small_valid());
   ASSERT_TRUE(result.ok()) << result.status().to_string();
   const Model& m = result.value();
   EXPECT_EQ(m.name, "small_valid");
@@ -138,7 +151,7 @@ TEST(Validate, RegionsFillTheCellMapWithLaterRegionsOverriding) {
   cap->mutable_box()->mutable_max()->set_x(2.25);
   cap->mutable_box()->mutable_max()->set_y(-0.25);
   cap->mutable_box()->mutable_max()->set_z(2.75);
-  const Result<Model> result = validate(s);
+  const Result<Model> result = checked(s);
   ASSERT_TRUE(result.ok()) << result.status().to_string();
   const Model& m = result.value();
   int concrete_cells = 0;
@@ -160,12 +173,12 @@ TEST(Validate, PaperEq6ConventionHalvesTheStoredDampingRatio) {
   v1::Scenario s = small_valid();
   s.mutable_materials(0)->set_damping_ratio(0.06);
   s.mutable_damping()->set_reference_frequency(50);
-  Result<Model> true_ratio = validate(s);
+  Result<Model> true_ratio = checked(s);
   ASSERT_TRUE(true_ratio.ok()) << true_ratio.status().to_string();
   EXPECT_DOUBLE_EQ(true_ratio->materials[0].damping_ratio, 0.06);
   EXPECT_DOUBLE_EQ(true_ratio->reference_frequency, 50);
   s.mutable_damping()->set_convention(v1::DAMPING_CONVENTION_PAPER_EQ6);
-  Result<Model> paper = validate(s);
+  Result<Model> paper = checked(s);
   ASSERT_TRUE(paper.ok()) << paper.status().to_string();
   EXPECT_DOUBLE_EQ(paper->materials[0].damping_ratio, 0.03);
 }
@@ -173,7 +186,7 @@ TEST(Validate, PaperEq6ConventionHalvesTheStoredDampingRatio) {
 TEST(Validate, FixedStepBelowTheLimitIsUsed) {
   v1::Scenario s = small_valid();
   s.mutable_time()->set_fixed_dt(1e-4);
-  const Result<Model> m = validate(s);
+  const Result<Model> m = checked(s);
   ASSERT_TRUE(m.ok()) << m.status().to_string();
   ASSERT_TRUE(m->fixed_dt.has_value());
   EXPECT_DOUBLE_EQ(m->report.dt, 1e-4);
@@ -184,7 +197,7 @@ TEST(Validate, FixedStepBelowTheLimitIsUsed) {
 TEST(Validate, PoissonRatioOtherThanAQuarterWarnsOfTheShearError) {
   v1::Scenario s = small_valid();
   s.mutable_materials(0)->set_poisson_ratio(0.3);
-  const Result<Model> m = validate(s);
+  const Result<Model> m = checked(s);
   ASSERT_TRUE(m.ok()) << m.status().to_string();
   // SPEC 4: C44 / mu = 2 nu / (1 - 2 nu) = 1.5, S waves sqrt(1.5) = 1.22 times too fast.
   EXPECT_TRUE(has_warning_containing(m.value(), "materials[0] (soil): nu = 0.30"));
@@ -195,7 +208,7 @@ TEST(Validate, PoissonRatioOtherThanAQuarterWarnsOfTheShearError) {
 TEST(Validate, CoarseCellsWarnBelowEightCellsPerWavelength) {
   v1::Scenario s = small_valid();
   s.mutable_excitations(0)->mutable_time_function()->mutable_sine_burst()->set_frequency(100);
-  const Result<Model> m = validate(s);
+  const Result<Model> m = checked(s);
   ASSERT_TRUE(m.ok()) << m.status().to_string();
   EXPECT_NEAR(m->report.cells_per_wavelength, 5.05, 0.01);
   EXPECT_TRUE(has_warning_containing(m.value(), "below 8"));
@@ -204,7 +217,7 @@ TEST(Validate, CoarseCellsWarnBelowEightCellsPerWavelength) {
 TEST(Validate, NoExcitationWarns) {
   v1::Scenario s = small_valid();
   s.clear_excitations();
-  const Result<Model> m = validate(s);
+  const Result<Model> m = checked(s);
   ASSERT_TRUE(m.ok()) << m.status().to_string();
   EXPECT_TRUE(has_warning_containing(m.value(), "no excitations"));
   EXPECT_EQ(m->report.highest_frequency, 0);
@@ -215,14 +228,14 @@ TEST(Validate, ExcitationWithoutKnownFrequencyWarnsThatLambdaMinIsNotDerived) {
   v1::TimeFunction* tf = s.mutable_excitations(0)->mutable_time_function();
   tf->mutable_parabolic_pulse()->set_start_time(0);
   tf->mutable_parabolic_pulse()->set_end_time(0.05);
-  const Result<Model> m = validate(s);
+  const Result<Model> m = checked(s);
   ASSERT_TRUE(m.ok()) << m.status().to_string();
   EXPECT_TRUE(has_warning_containing(m.value(), "highest frequency unknown"));
   EXPECT_EQ(m->report.lambda_min, 0);
 }
 
 TEST(Validate, ReportIsPrintable) {
-  const Result<Model> m = validate(small_valid());
+  const Result<Model> m = checked(small_valid());
   ASSERT_TRUE(m.ok()) << m.status().to_string();
   const std::string text = format_report(m.value());
   EXPECT_NE(text.find("120 cells, 351 nodes, 1790 bars"), std::string::npos) << text;
@@ -242,7 +255,7 @@ TEST(Validate, ReportsEveryProblemOfAScenarioAtOnce) {
   s.mutable_boundaries()->clear_z_min();
   s.mutable_time()->set_end_time(0);
   s.mutable_outputs()->mutable_lines(0)->set_count(1);
-  const Result<Model> m = validate(s);
+  const Result<Model> m = checked(s);
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(m.status().code(), StatusCode::kInvalidArgument);
   for (const char* field : {"name", "domain.cell_size", "materials[0].poisson_ratio",
@@ -257,11 +270,11 @@ TEST(Validate, ReportsEveryProblemOfAScenarioAtOnce) {
 }
 
 TEST(Validate, FixedStepAboveTheLimitNamesTheLimit) {
-  const Result<Model> valid = validate(small_valid());
+  const Result<Model> valid = checked(small_valid());
   ASSERT_TRUE(valid.ok()) << valid.status().to_string();
   v1::Scenario s = small_valid();
   s.mutable_time()->set_fixed_dt(1e-3);
-  const Result<Model> m = validate(s);
+  const Result<Model> m = checked(s);
   ASSERT_FALSE(m.ok());
   const FieldViolation* v = find_violation(m.status(), "time.fixed_dt");
   ASSERT_NE(v, nullptr) << violations_text(m.status());
@@ -300,7 +313,7 @@ class ValidateRejects : public testing::TestWithParam<InvalidCase> {};
 TEST_P(ValidateRejects, WithAViolationAtTheFieldPath) {
   v1::Scenario s = small_valid();
   GetParam().mutate(s);
-  const Result<Model> m = validate(s);
+  const Result<Model> m = checked(s);
   ASSERT_FALSE(m.ok()) << GetParam().label;
   EXPECT_EQ(m.status().code(), StatusCode::kInvalidArgument);
   const FieldViolation* v = find_violation(m.status(), GetParam().field);
@@ -613,7 +626,7 @@ INSTANTIATE_TEST_SUITE_P(InvalidScenarios, ValidateRejects, testing::ValuesIn(kI
                          });
 
 TEST(Validate, ScenarioWithAllFieldsUnsetReportsTheRequiredOnes) {
-  const Result<Model> m = validate(v1::Scenario{});
+  const Result<Model> m = checked(v1::Scenario{});
   ASSERT_FALSE(m.ok());
   for (const char* field :
        {"name", "domain.cells_x", "domain.cells_y", "domain.cells_z", "domain.cell_size",
@@ -631,7 +644,7 @@ TEST(Validate, PartlyOverlappingRegionsWarnThatTheLaterWins) {
     r->set_material("soil");
     set_box(r->mutable_box(), x0, -1, 1, x0 + 1, 1, 2);
   }
-  const auto m = validate(s);
+  const auto m = checked(s);
   ASSERT_TRUE(m.ok()) << m.status().to_string();
   EXPECT_TRUE(has_warning_containing(m.value(), "regions[0] and regions[1] overlap"));
 }
@@ -641,7 +654,7 @@ TEST(Validate, RemovedRegionMarksItsCellsAndKeepsTheRestConnected) {
   v1::MaterialRegion* r = s.add_regions();
   r->set_removed(true);
   set_box(r->mutable_box(), 2, -1, 1.5, 3, 1, 3);  // an open trench 1.5 m deep
-  const auto m = validate(s);
+  const auto m = checked(s);
   ASSERT_TRUE(m.ok()) << m.status().to_string();
   std::size_t removed = 0;
   for (std::uint16_t c : m->cell_material) removed += c == kRemovedCell;
@@ -656,7 +669,7 @@ TEST(Validate, ModelLargerThanTheMachineIsResourceExhaustedBeforeAnythingIsAlloc
   s.mutable_domain()->set_cells_z(500);
   const double machine = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
   if (machine > 100e9) GTEST_SKIP() << "this machine could hold the model";
-  const auto m = validate(s);
+  const auto m = checked(s);
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(m.status().code(), StatusCode::kResourceExhausted);
   EXPECT_NE(m.status().message().find("GiB"), std::string::npos) << m.status().message();

@@ -39,13 +39,12 @@ Model specimen() {
   }
   m.stages.push_back({"", 0, kEndTime});
   m.end_time = kEndTime;
-  testing::derive_time_step(m);
   return m;
 }
 
 TEST(DamageSpecimen, SoftensBreaksAndBalancesItsEnergy) {
   const Model m = specimen();
-  auto created = Simulation::create(m, {});
+  auto created = Simulation::create(m, testing::prepared(m), {});
   ASSERT_TRUE(created.ok()) << created.status().message();
   Simulation& sim = *created.value();
   const Lattice& lat = sim.lattice();
@@ -58,7 +57,7 @@ TEST(DamageSpecimen, SoftensBreaksAndBalancesItsEnergy) {
   ForceField cf, zf;
   double peak_force = 0, peak_at = 0, max_work = 0, max_residual = 0, last_force = 0;
   bool softened_while_pulling = false;
-  for (std::uint64_t n = 0; n < m.report.steps; ++n) {
+  for (std::uint64_t n = 0; n < sim.time_step().steps; ++n) {
     // The pull force: minus the internal force on the driven face at u^n.
     internal_forces(lat, sim.state(), m.geometry, cf, zf);
     double force = 0;

@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "run/run.hpp"
+#include "solver/stable_step.hpp"
 #include "support/model_builder.hpp"
 
 namespace ldem {
@@ -17,9 +18,9 @@ namespace {
 
 // Total energy after `steps` steps from a random initial displacement.
 double energy_growth(Model m, double dt_factor, int steps) {
-  testing::derive_time_step(m);
-  m.report.dt = dt_factor * m.report.dt_limit;
-  auto sim = Simulation::create(m, {});
+  Prepared prepared = testing::prepared(m);
+  prepared.time_step.dt = dt_factor * prepared.time_step.limit;
+  auto sim = Simulation::create(m, std::move(prepared), {});
   EXPECT_TRUE(sim.ok());
   State s = sim.value()->state();
   std::uint64_t h = 12345;
@@ -105,7 +106,6 @@ Model loaded_block(Geometry geometry) {
   m.excitations.push_back(ricker_force({1.0, 1.0, 1.0}, Axis::X, 5e4, 40, 0.03));
   m.end_time = 0.12;
   m.outputs.energy_interval = 0.002;
-  testing::derive_time_step(m);
   return m;
 }
 
@@ -134,7 +134,6 @@ TEST(EnergyBalance, DampedAbsorbingRunWithPrescribedMotionCloses) {
   m.excitations.push_back(ricker_force({3.0, 1.0, 4.0}, Axis::X, 1e4, 50, 0.03));
   m.end_time = 0.2;
   m.outputs.energy_interval = 0.002;
-  testing::derive_time_step(m);
   const RunOutcome out = run_in_memory(m);
   const EnergySeries& e = out.records.energy;
   EXPECT_GT(e.damping.back(), 0);
@@ -154,7 +153,6 @@ TEST(EnergyBalance, ForceOnAPrescribedDofKeepsTheLedgerClosed) {
                            PressureTarget{Face::ZMax, {{0, 0, 0}, {2.0, 2.0, 0}}}});
   m.end_time = 0.1;
   m.outputs.energy_interval = 0.002;
-  testing::derive_time_step(m);
   const RunOutcome out = run_in_memory(m);
   EXPECT_LT(max_relative_residual(out.records.energy), 1e-12);
 }
@@ -164,7 +162,6 @@ TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
   m.faces[int(Face::XMax)] = BoundaryKind::Absorbing;
   m.materials[0].damping_ratio = 0.02;
   m.reference_frequency = 50;
-  testing::derive_time_step(m);
   m.outputs.probes.push_back({"a", {3.0, 1.5, 3.5}});
   m.outputs.probe_interval = 0;
   const RunOutcome one = run_in_memory(m, 1);

@@ -31,7 +31,6 @@ Model box(bool half, Geometry geometry) {
   if (half) m.faces[int(Face::XMin)] = BoundaryKind::Symmetry;
   m.excitations.push_back({"drive", 1e-3, TimeFunction(SineBurst{60, 0, 1.0 / 30}),
                            PrescribedDisplacementTarget{{0, kY0, kTop}, Axis::Z, std::nullopt}});
-  testing::derive_time_step(m);
   return m;
 }
 
@@ -42,15 +41,14 @@ struct Comparison {
 };
 
 Comparison compare_after(Geometry geometry, int steps) {
-  Model half = box(true, geometry), full = box(false, geometry);
-  const double dt = 0.9 * std::min(half.report.dt_limit, full.report.dt_limit);
-  half.fixed_dt = full.fixed_dt = dt;
-  testing::derive_time_step(half);
-  testing::derive_time_step(full);
+  const Model half = box(true, geometry), full = box(false, geometry);
+  Prepared half_prepared = testing::prepared(half), full_prepared = testing::prepared(full);
+  half_prepared.time_step.dt = full_prepared.time_step.dt =
+      0.9 * std::min(half_prepared.time_step.limit, full_prepared.time_step.limit);
   // One thread: these boxes are a few hundred nodes, and the kernel's bits do
   // not depend on the thread count anyway.
-  auto h = Simulation::create(half, {1});
-  auto f = Simulation::create(full, {1});
+  auto h = Simulation::create(half, std::move(half_prepared), {1});
+  auto f = Simulation::create(full, std::move(full_prepared), {1});
   EXPECT_TRUE(h.ok() && f.ok());
   for (int n = 0; n < steps; ++n) {
     for (Simulation* s : {h.value().get(), f.value().get()}) {

@@ -111,13 +111,12 @@ TEST(PlaneWaves, PWaveSpeedInALaterallyConstrainedColumnMatchesEq14WithinOnePerc
   m.excitations.push_back(
       {"push", 1e4, TimeFunction(Ricker{f, 1.5 / f}),
        PressureTarget{Face::ZMax, {{0, 0, kTop}, {2 * kCell, 2 * kCell, kTop}}}});
-  testing::derive_time_step(m);
   const RunOutcome out = run_in_memory(m);
   ASSERT_EQ(out.records.probes.size(), 2u);
 
-  const double v = measured_speed(out, 2, m.report.dt);
+  const double v = measured_speed(out, 2, out.info.dt);
   std::printf("P: measured %.3f m/s, Eq. 14 %.3f m/s, relative %.2e (dt %.3e s, f %.2f Hz)\n", v,
-              v_p, v / v_p - 1, m.report.dt, f);
+              v_p, v / v_p - 1, out.info.dt, f);
   EXPECT_NEAR(v / v_p, 1.0, kSpeedTolerance);
 
   // The set-up is clean: no lateral motion at either probe (symmetric bar
@@ -159,13 +158,12 @@ TEST(PlaneWaves, SWaveSpeedInAColumnHeldToShearMotionMatchesEq15WithinOnePercent
                                PointForceTarget{{i * kCell, j * kCell, kTop}, Axis::X}});
     }
   }
-  testing::derive_time_step(m);
   const RunOutcome out = run_in_memory(m);
   ASSERT_EQ(out.records.probes.size(), 3u);
 
-  const double v = measured_speed(out, 0, m.report.dt);
+  const double v = measured_speed(out, 0, out.info.dt);
   std::printf("S: measured %.3f m/s, Eq. 15 %.3f m/s, relative %.2e (dt %.3e s, f %.2f Hz)\n", v,
-              v_s, v / v_s - 1, m.report.dt, f);
+              v_s, v / v_s - 1, out.info.dt, f);
   EXPECT_NEAR(v / v_s, 1.0, kSpeedTolerance);
 
   // Plane motion: the face node moves with the axis node to round-off.

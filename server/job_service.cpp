@@ -8,9 +8,10 @@
 #include <random>
 
 #include "lattice/lattice_grid.hpp"
+#include "lattice/memory_estimate.hpp"
 #include "model/validate.hpp"
 #include "proto_convert.hpp"
-#include "solver/memory_estimate.hpp"
+#include "solver/prepare.hpp"
 #include "status_mapping.hpp"
 #include "stream_reactors.hpp"
 
@@ -224,8 +225,8 @@ grpc::Status JobServiceImpl::submit(grpc::CallbackServerContext& context,
   if (!inserted.ok()) return to_grpc(context, inserted.status());
   response = inserted->job;
   if (inserted->created) {
-    spdlog::info("job {}: submitted by \"{}\" as QUEUED ({} nodes, {} steps, priority {})",
-                 job.job_id(), *owner, report.nodes, report.steps, job.priority());
+    spdlog::info("job {}: submitted by \"{}\" as QUEUED ({} nodes, {} bars, priority {})",
+                 job.job_id(), *owner, report.nodes, report.bars, job.priority());
     scheduler_.wake();
   }
   return grpc::Status::OK;
@@ -370,7 +371,17 @@ grpc::ServerUnaryReactor* JobServiceImpl::ValidateScenario(
                  if (!request->has_scenario()) return invalid(*context, "scenario", "is required");
                  grpc::Status limits = check_limits(*context, request->scenario());
                  if (!limits.ok()) return limits;
-                 *response = validation_report(validate(request->scenario()));
+                 // The full report: validate(), then what prepare() derives.
+                 Result<Model> model = validate(request->scenario());
+                 if (model.ok()) {
+                   const Result<Prepared> prepared = prepare(model.value());
+                   if (prepared.ok()) {
+                     model->report = prepared_report(model.value(), prepared.value());
+                   } else {
+                     model = prepared.status();
+                   }
+                 }
+                 *response = validation_report(model);
                  return grpc::Status::OK;
                }));
 }

@@ -60,7 +60,7 @@ class SocketObserver final : public RunObserver {
 
 v1::WorkerOutcome run_job(const v1::WorkerStart& start, int fd, std::stop_source& stop) {
   v1::WorkerOutcome outcome;
-  // Before validate(), which runs parallel loops too: under a memory limit
+  // Before prepare(), which runs parallel loops too: under a memory limit
   // every OpenMP thread's stack counts.
   if (start.threads() > 0) omp_set_num_threads(int(start.threads()));
   Result<Model> model = validate(start.scenario());

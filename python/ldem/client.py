@@ -131,6 +131,8 @@ class Job:
         return self.message.state in (State.SUCCEEDED, State.FAILED, State.CANCELLED)
 
     def __getattr__(self, name):
+        if "message" not in self.__dict__:  # while unpickling or copying
+            raise AttributeError(name)
         return getattr(self.__dict__["message"], name)
 
     def __repr__(self):

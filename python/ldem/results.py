@@ -60,6 +60,8 @@ class Line:
         self.dataset = dataset
 
     def __getattr__(self, name):
+        if "dataset" not in self.__dict__:  # while unpickling or copying
+            raise AttributeError(name)
         return getattr(self.__dict__["dataset"], name)
 
     def __getitem__(self, key):
@@ -288,7 +290,3 @@ class Result:
                     attrs=_attrs(fk))
         return out
 
-
-def open(path: Union[str, "os.PathLike[str]"]) -> Result:  # noqa: A001 (ldem.open)
-    """The result file at `path` (see Result)."""
-    return Result(path)

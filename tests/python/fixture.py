@@ -32,8 +32,8 @@ def clean_environment(home: str) -> dict:
 
 
 def slow_scenario(end_time: float = 0.6) -> ldem.Scenario:
-    """small_valid on a larger grid (24 x 4 x 16 cells, about 3.4 thousand
-    nodes) run for longer: a job that stays RUNNING for a second or more."""
+    """small_valid on a larger grid (24 x 4 x 16 cells, 3661 nodes) run for
+    longer: a job that stays RUNNING for about a second per 1 s of end_time."""
     s = ldem.load(SMALL)
     s.name = "slow"
     s.domain.cells_x, s.domain.cells_y, s.domain.cells_z = 24, 4, 16

@@ -229,7 +229,7 @@ class JobsTest(DaemonTestCase):
         fields = [v.field for v in e.violations]
         self.assertIn("domain.cell_size", fields)
         self.assertIn("materials[0].poisson_ratio", fields)
-        self.assertEqual(e.code, "INVALID_ARGUMENT")
+        self.assertEqual((e.code, e.reason), ("INVALID_ARGUMENT", "INVALID_SCENARIO"))
         self.assertIn("domain.cell_size", str(e))
         report = c.validate(s)
         self.assertFalse(report.valid)
@@ -261,6 +261,7 @@ class JobsTest(DaemonTestCase):
                 with self.assertRaises(ldem.NotFound) as caught:
                     call("0123456789abcdef0123456789abcdef")
                 self.assertEqual(caught.exception.code, "NOT_FOUND")
+                self.assertEqual(caught.exception.reason, "JOB_NOT_FOUND")
 
     def test_unreachable_server_names_the_address(self):
         proxy = Proxy(self.daemon.address)
@@ -310,8 +311,9 @@ class LimitsTest(DaemonTestCase):
         with self.assertRaises(ldem.ResourceExhausted) as caught:
             self.client().submit(slow_scenario())
         e = caught.exception
-        self.assertEqual(e.code, "RESOURCE_EXHAUSTED")
-        self.assertIn("1000", str(e))
+        self.assertEqual((e.code, e.reason), ("RESOURCE_EXHAUSTED", "OVER_LIMIT"))
+        self.assertEqual(e.metadata["limit"], "1000")
+        self.assertIn("limit is 1000", str(e))
 
     def test_a_failed_job_raises_job_failed_with_the_reason(self):
         job = self.client().submit(SMALL)

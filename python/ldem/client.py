@@ -244,8 +244,8 @@ class Client:
     tls: True for TLS; ca_cert: a PEM file of the CA (implies TLS);
     tls_server_name: the name to check the certificate against; timeout: the
     deadline of each request, seconds or "30s", "500ms", "2m"; retries: how
-    often a request that found the daemon UNAVAILABLE is tried again (backoff
-    0.25 s doubling to 5 s); retry_for: seconds a watch or fetch stream keeps
+    often a request that found the daemon UNAVAILABLE is tried again, after
+    waiting for the connection up to 0.25 s, doubling to 5 s; retry_for: seconds a watch or fetch stream keeps
     trying to resume; env: the environment to read (default os.environ)."""
 
     def __init__(self, server: Optional[str] = None, *, token: Optional[str] = None,
@@ -322,7 +322,9 @@ class Client:
                 if e.code() != grpc.StatusCode.UNAVAILABLE or attempt == self.retries:
                     raise from_rpc_error(e, self.settings.describe_server(),
                                          scenario_call) from None
-            time.sleep(delay)
+            # Waiting for the connection (rather than sleeping) makes the channel
+            # try again, and goes on as soon as the daemon is back.
+            self.wait_for_connection(delay)
             delay = min(2 * delay, _LONGEST_DELAY)
 
     def submit(self, scenario: ScenarioLike, *, labels: Optional[Mapping[str, str]] = None,

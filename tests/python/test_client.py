@@ -263,6 +263,16 @@ class JobsTest(DaemonTestCase):
                 self.assertEqual(caught.exception.code, "NOT_FOUND")
                 self.assertEqual(caught.exception.reason, "JOB_NOT_FOUND")
 
+    def test_requests_are_retried_while_the_server_is_unavailable(self):
+        proxy = Proxy(self.daemon.address)
+        proxy.refuse(True)
+        self.addCleanup(proxy.close)
+        threading.Timer(0.6, proxy.refuse, args=(False,)).start()
+        # Waits of up to 0.25, 0.5, 1 and 2 s for the connection: it is back in the third.
+        job = self.client(proxy.address, retries=4).submit(SMALL)
+        self.assertEqual(job.state, "QUEUED")
+        self.assertEqual(proxy.accepted, 1)
+
     def test_unreachable_server_names_the_address(self):
         proxy = Proxy(self.daemon.address)
         proxy.refuse(True)

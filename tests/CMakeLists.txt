@@ -50,7 +50,7 @@ set_tests_properties(python.submit_and_plot PROPERTIES LABELS client TIMEOUT 300
 # The Python package python/ldem (tests/python/test_*.py, unittest): the client
 # against real daemons, the result readers on files the core wrote, the
 # connection settings against ldemctl's, examples/python/barrier_study.py, pip install.
-foreach(name client results config examples install)
+foreach(name client results config progress examples install)
   add_test(NAME python.${name}
     COMMAND /usr/bin/python3 -m unittest test_${name}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)

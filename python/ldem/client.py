@@ -167,8 +167,8 @@ class Watch:
     Outcome: iterate it. A dropped connection is resumed from the last event
     received + 1 for `retry_for` seconds, so no event is lost or seen twice;
     a gap in the sequence is DataLoss. `reconnects` counts the resumptions,
-    `outcome` is the Outcome once seen. Closing it (or leaving a for loop)
-    cancels the stream, not the job."""
+    `outcome` is the Outcome once seen. close() (or leaving a `with` block)
+    ends the stream, not the job; so does dropping the last reference."""
 
     def __init__(self, client: "Client", job_id: str, from_sequence: int = 1):
         self.job_id = job_id
@@ -186,6 +186,12 @@ class Watch:
 
     def close(self):
         self._events.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
     def _follow(self):
         client = self._client

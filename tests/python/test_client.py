@@ -196,9 +196,10 @@ class JobsTest(DaemonTestCase):
     def test_cancel_a_running_job(self):
         c = self.client()
         job = c.submit(slow_scenario(end_time=20.0))
-        for event in job.watch():
-            if event.WhichOneof("kind") == "progress":
-                break
+        with job.watch() as watch:
+            for event in watch:
+                if event.WhichOneof("kind") == "progress":
+                    break
         self.assertEqual(job.cancel().id, job.id)
         with self.assertRaises(ldem.JobCancelled):
             job.wait()

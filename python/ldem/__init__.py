@@ -18,6 +18,7 @@ from .config import ConnectionSettings, resolve_connection
 from .errors import (ConfigError, DataLoss, DeadlineExceeded, FailedPrecondition,
                      FieldViolation, JobCancelled, JobFailed, LdemError, NotFound,
                      ResourceExhausted, ScenarioInvalid, Unauthenticated, Unavailable)
+from .local import validate
 from .scenario import dumps, from_dict, load, loads, save, to_dict
 from .v1.scenario_pb2 import Scenario
 
@@ -44,6 +45,7 @@ def compare(baseline, barrier, line="surface", **options):
 __all__ = [
     "Client", "Job", "Watch", "Download", "ValidationReport", "ConnectionSettings",
     "resolve_connection", "Scenario", "load", "loads", "dumps", "save", "from_dict", "to_dict",
+    "validate",
     "open", "compare", "LdemError", "ConfigError", "ScenarioInvalid", "FieldViolation",
     "NotFound", "ResourceExhausted", "Unavailable", "Unauthenticated", "DeadlineExceeded",
     "FailedPrecondition", "DataLoss", "JobFailed", "JobCancelled", "__version__",

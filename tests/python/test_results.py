@@ -10,6 +10,7 @@ import subprocess
 import tempfile
 import unittest
 import warnings
+from unittest import mock
 
 import h5py
 import numpy as np
@@ -169,6 +170,38 @@ class ResultFiles(unittest.TestCase):
         with self.assertRaises(ldem.LdemError) as caught:
             ldem.open(other)
         self.assertIn("version 2", str(caught.exception))
+
+
+class LocalValidation(unittest.TestCase):
+    """ldem.validate: ldemctl's validator here, without a daemon."""
+
+    def test_valid_scenario_gives_the_derived_quantities(self):
+        report = ldem.validate(SMALL, ldemctl=LDEMCTL)
+        self.assertTrue(report.valid)
+        # The scenario file's header: 120 cells, 351 nodes, 1790 bars.
+        self.assertEqual((report.derived["cells"], report.derived["nodes"],
+                          report.derived["bars"]), (120, 351, 1790))
+        self.assertIn("scenario small_valid", report.summary)
+
+    def test_invalid_scenario_names_every_field(self):
+        s = ldem.load(SMALL)
+        s.domain.cell_size = -0.5
+        s.materials[0].poisson_ratio = 0.5
+        report = ldem.validate(s, ldemctl=LDEMCTL)
+        self.assertFalse(report.valid)
+        self.assertEqual([p.field for p in report.problems],
+                         ["domain.cell_size", "materials[0].poisson_ratio"])
+        with self.assertRaises(ldem.ScenarioInvalid):
+            report.raise_if_invalid()
+
+    def test_finds_the_build_trees_ldemctl(self):
+        # The package in <build>/python finds <build>/client/ldemctl by itself.
+        with mock.patch.dict(os.environ, {"LDEMCTL": "", "PATH": "/nonexistent"}):
+            found = ldem.local.find_ldemctl()
+        self.assertEqual(os.path.realpath(found), os.path.realpath(LDEMCTL))
+        with self.assertRaises(ldem.NotFound):
+            with mock.patch.object(os, "access", return_value=False):
+                ldem.local.find_ldemctl()
 
 
 class Compare(unittest.TestCase):

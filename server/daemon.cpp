@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "auth.hpp"
+#include "common/atomic_file.hpp"
 #include "config.hpp"
 #include "event_log.hpp"
 #include "job_service.hpp"
@@ -41,21 +42,6 @@ std::string read_file(const fs::path& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// Writes `text` to `path` through a temporary file and a rename, so that a
-// reader sees the old content or the new, never a part.
-bool write_atomically(const fs::path& path, const std::string& text) {
-  fs::path temp = path;
-  temp += ".tmp";
-  {
-    std::ofstream out(temp, std::ios::trunc);
-    out << text;
-    if (!out) return false;
-  }
-  std::error_code ec;
-  fs::rename(temp, path, ec);
-  return !ec;
 }
 
 std::string host_of(const std::string& address) { return address.substr(0, address.rfind(':')); }
@@ -158,7 +144,10 @@ int run_daemon(const v1::DaemonConfig& config) {
                config.tls().cert_file().empty() ? "plaintext" : "TLS", data_dir.string(),
                config.concurrency());
   // Last: the port file tells scripts and tests that the daemon is ready.
-  write_atomically(data_dir / "ldemd.port", std::to_string(port) + "\n");
+  if (Status s = write_file_atomically(data_dir / "ldemd.port", std::to_string(port) + "\n");
+      !s.ok()) {
+    spdlog::warn("{}", s.message());
+  }
 
   const sigset_t signals = stop_signals();
   int signal = 0;

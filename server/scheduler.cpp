@@ -7,8 +7,9 @@
 
 #include <algorithm>
 
+#include "common/sha256.hpp"
 #include "proto_convert.hpp"
-#include "sha256.hpp"
+#include "run/run_checkpoint.hpp"
 
 namespace ldem::server {
 namespace {
@@ -66,12 +67,10 @@ void remove_result(const JobPaths& paths, const std::string& job_id) {
   remove_quietly(result);
 }
 
-// The checkpoint and the `.partial` a killed writer may have left beside it.
+// The checkpoint, the `.partial` a killed writer may have left beside it and
+// its snapshot archive.
 void remove_checkpoint(const JobPaths& paths, const std::string& job_id) {
-  fs::path checkpoint = paths.checkpoint(job_id);
-  remove_quietly(checkpoint);
-  checkpoint += ".partial";
-  remove_quietly(checkpoint);
+  remove_run_checkpoint(paths.checkpoint(job_id));
 }
 
 }  // namespace
@@ -313,7 +312,7 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
     } else {
       result.emplace();
       result->set_size_bytes(size);
-      result->set_sha256(hash.value());
+      result->set_sha256(to_hex(hash.value()));
       result->set_wall_seconds(outcome->wall_seconds());
       result->set_bar_updates_per_second(outcome->bar_updates_per_second());
       result->set_max_relative_residual(outcome->max_relative_residual());

@@ -14,6 +14,7 @@
 #include "commands/commands.hpp"
 #include "commands/scenario_input.hpp"
 #include "common/atomic_file.hpp"
+#include "common/json.hpp"
 #include "exit_codes.hpp"
 #include "io/result_reader.hpp"
 
@@ -43,11 +44,6 @@ std::string exact(std::optional<double> value) {
   return text;
 }
 
-std::string json_number(std::optional<double> value) {
-  const std::string text = exact(value);
-  return text.empty() ? std::string("null") : text;
-}
-
 std::string brief(std::optional<double> value, const char* format = "%.6g") {
   if (!value) {
     return "-";
@@ -70,32 +66,39 @@ std::string table_csv(const ReductionTable& table) {
 
 std::string table_json(const CompareOptions& o, const ReductionTable& table,
                        const std::string& lambda_min_source) {
-  std::string warnings;
-  for (std::size_t i = 0; i < table.warnings.size(); ++i) {
-    warnings += (i ? ", " : "") + json_quote(table.warnings[i]);
-  }
+  // One row a line, for people who read the file.
   std::string rows;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
     const ReductionRow& r = table.rows[i];
-    rows += std::string(i ? ",\n    " : "\n    ") + "{\"point\": " + std::to_string(r.point) +
-            ", \"x\": " + json_number(r.x) + ", \"x_prime\": " + json_number(r.x_prime) +
-            ", \"x_prime_over_lambda_min\": " + json_number(r.x_prime_over_lambda_min) +
-            ", \"peak_baseline\": " + json_number(r.peak_baseline) +
-            ", \"peak_barrier\": " + json_number(r.peak_barrier) +
-            ", \"r_uz\": " + json_number(r.r_uz) +
-            ", \"normalised\": " + json_number(r.normalised) + "}";
+    rows += (i ? ",\n    " : "\n    ") +
+            JsonObject()
+                .integer("point", r.point)
+                .number("x", r.x)
+                .number("x_prime", r.x_prime)
+                .number("x_prime_over_lambda_min", r.x_prime_over_lambda_min)
+                .number("peak_baseline", r.peak_baseline)
+                .number("peak_barrier", r.peak_barrier)
+                .number("r_uz", r.r_uz)
+                .number("normalised", r.normalised)
+                .str();
   }
-  return "{\"ok\": true, \"baseline\": " + json_quote(o.baseline) +
-         ", \"barrier\": " + json_quote(o.barrier) + ", \"line\": " + json_quote(table.line) +
-         ", \"points\": " + std::to_string(table.rows.size()) +
-         ", \"origin_x\": " + json_number(table.origin_x) +
-         ", \"lambda_min\": " + json_number(table.lambda_min) +
-         ", \"lambda_min_source\": " + json_quote(lambda_min_source) +
-         ", \"window_half_width\": " + json_number(table.window_half_width) +
-         ", \"window_peak_barrier\": " + json_number(table.window_peak_barrier) +
-         ", \"baseline_duration\": " + json_number(table.baseline_duration) +
-         ", \"barrier_duration\": " + json_number(table.barrier_duration) + ", \"warnings\": [" +
-         warnings + "], \"rows\": [" + rows + (rows.empty() ? "]}\n" : "\n  ]}\n");
+  return JsonObject()
+             .boolean("ok", true)
+             .string("baseline", o.baseline)
+             .string("barrier", o.barrier)
+             .string("line", table.line)
+             .integer("points", table.rows.size())
+             .number("origin_x", table.origin_x)
+             .number("lambda_min", table.lambda_min)
+             .string("lambda_min_source", lambda_min_source)
+             .number("window_half_width", table.window_half_width)
+             .number("window_peak_barrier", table.window_peak_barrier)
+             .number("baseline_duration", table.baseline_duration)
+             .number("barrier_duration", table.barrier_duration)
+             .raw("warnings", json_array(table.warnings, json_quote))
+             .raw("rows", "[" + rows + (rows.empty() ? "]" : "\n  ]"))
+             .str() +
+         "\n";
 }
 
 std::string table_text(const CompareOptions& o, const ReductionTable& table,
@@ -186,11 +189,11 @@ void add_compare_command(CLI::App& app, const GlobalOptions& global, int& exit_c
       print_status(status, global);
       exit_code = exit_code_for(status);
     };
-    Result<LineHistory> baseline = read_line(o.baseline, o.line);
+    Result<LineRecord> baseline = read_line(o.baseline, o.line);
     if (!baseline.ok()) {
       return fail(baseline.status());
     }
-    Result<LineHistory> barrier = read_line(o.barrier, o.line);
+    Result<LineRecord> barrier = read_line(o.barrier, o.line);
     if (!barrier.ok()) {
       return fail(barrier.status());
     }

@@ -10,8 +10,9 @@
 #include <cstring>
 #include <thread>
 
+#include "common/atomic_file.hpp"
+#include "common/sha256.hpp"
 #include "exit_codes.hpp"
-#include "remote/file_sha256.hpp"
 #include "render/progress_display.hpp"
 
 namespace ldem::cli {
@@ -75,14 +76,6 @@ bool write_all(int fd, const std::string& data, std::uint64_t offset) {
     written += std::size_t(n);
   }
   return true;
-}
-
-bool fsync_directory(const fs::path& dir) {
-  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd < 0) return false;
-  const bool ok = ::fsync(fd) == 0;
-  ::close(fd);
-  return ok;
 }
 
 /// Streams bytes [offset, size) of the result into `fd`, resuming broken
@@ -194,29 +187,26 @@ DownloadResult download_result(Connection& connection, const v1::Job& job, const
       return result;
     }
     display.finish();
-    auto sha = file_sha256(partial);
-    if (!sha.ok()) {
-      result.error = local_error("INTERNAL", sha.status().message());
+    Result<Sha256Digest> digest = sha256_of_file(partial);
+    if (!digest.ok()) {
+      result.error = local_error("INTERNAL", digest.status().message());
       return result;
     }
-    if (sha.value() != job.result().sha256()) {
+    const std::string sha = to_hex(digest.value());
+    if (sha != job.result().sha256()) {
       fs::remove(partial, ec);
       if (d.resumed_from > 0) continue;  // the old .partial was of another file: start afresh
-      result.error = local_error("DATA_LOSS", "the downloaded file's SHA-256 is " + sha.value() +
+      result.error = local_error("DATA_LOSS", "the downloaded file's SHA-256 is " + sha +
                                                   ", the server's " + job.result().sha256() +
                                                   "; nothing was written to " + target.string());
       return result;
     }
-    if (::rename(partial.c_str(), target.c_str()) != 0) {
-      result.error = io_error(target, "cannot rename the .partial file into place");
-      return result;
-    }
-    if (!fsync_directory(target.parent_path())) {
-      result.error = io_error(target.parent_path(), "cannot sync the directory");
+    if (Status placed = rename_durably(partial, target); !placed.ok()) {
+      result.error = local_error("INTERNAL", placed.message());
       return result;
     }
     d.size_bytes = size;
-    d.sha256 = sha.value();
+    d.sha256 = sha;
     d.wall_seconds = wall_clock_now() - started;
     result.download = d;
     return result;

@@ -33,17 +33,14 @@ double distance(const Vec3& a, const Vec3& b) {
                    (a.z - b.z) * (a.z - b.z));
 }
 
-/// The unit vector from the first to the last requested point (the recorded
-/// positions when the requested points are not all there); none for a line of
-/// one point or of zero length.
-std::optional<Vec3> direction(const LineHistory& line) {
-  const std::vector<Vec3>& points =
-      line.requested_points.size() == line.point_count() ? line.requested_points : line.positions;
-  if (points.size() < 2) {
+/// The unit vector from the first to the last requested point; none for a
+/// line of one point or of zero length.
+std::optional<Vec3> direction(const LineRecord& line) {
+  if (line.nodes.size() < 2) {
     return std::nullopt;
   }
-  const Vec3& a = points.front();
-  const Vec3& b = points.back();
+  const Vec3& a = line.nodes.front().requested;
+  const Vec3& b = line.nodes.back().requested;
   const double length = distance(a, b);
   if (!(length > kPointMatchTolerance)) {
     return std::nullopt;
@@ -51,16 +48,16 @@ std::optional<Vec3> direction(const LineHistory& line) {
   return Vec3{(b.x - a.x) / length, (b.y - a.y) / length, (b.z - a.z) / length};
 }
 
-double duration(const LineHistory& line) {
+double duration(const LineRecord& line) {
   return line.time.empty() ? 0.0 : line.time.back() - line.time.front();
 }
 
 /// The mean sample interval (s), 0 for fewer than two samples.
-double sample_interval(const LineHistory& line) {
+double sample_interval(const LineRecord& line) {
   return line.time.size() < 2 ? 0.0 : duration(line) / static_cast<double>(line.time.size() - 1);
 }
 
-Status check_same_line(const LineHistory& baseline, const LineHistory& barrier) {
+Status check_same_line(const LineRecord& baseline, const LineRecord& barrier) {
   if (baseline.point_count() != barrier.point_count()) {
     return invalid("point count differs: the baseline line " + baseline.name + " has " +
                    std::to_string(baseline.point_count()) + " points, the barrier line " +
@@ -76,10 +73,11 @@ Status check_same_line(const LineHistory& baseline, const LineHistory& barrier) 
                    ", the barrier run along " + format_point(*b));
   }
   for (std::size_t p = 0; p < baseline.point_count(); ++p) {
-    if (!(distance(baseline.positions[p], barrier.positions[p]) <= kPointMatchTolerance)) {
+    if (!(distance(baseline.nodes[p].position, barrier.nodes[p].position) <=
+          kPointMatchTolerance)) {
       return invalid("positions differ from point " + std::to_string(p) +
-                     ": the baseline's is at " + format_point(baseline.positions[p]) +
-                     " m, the barrier run's at " + format_point(barrier.positions[p]) +
+                     ": the baseline's is at " + format_point(baseline.nodes[p].position) +
+                     " m, the barrier run's at " + format_point(barrier.nodes[p].position) +
                      " m (tolerance 1e-9 m)");
     }
   }
@@ -88,7 +86,7 @@ Status check_same_line(const LineHistory& baseline, const LineHistory& barrier) 
 
 }  // namespace
 
-Result<std::vector<double>> peak_abs_uz(const LineHistory& line) {
+Result<std::vector<double>> peak_abs_uz(const LineRecord& line) {
   const std::size_t points = line.point_count();
   const std::size_t samples = line.sample_count();
   if (line.displacement.size() != samples * points) {
@@ -110,7 +108,7 @@ Result<std::vector<double>> peak_abs_uz(const LineHistory& line) {
   return peak;
 }
 
-Result<ReductionTable> reduction_ratio(const LineHistory& baseline, const LineHistory& barrier,
+Result<ReductionTable> reduction_ratio(const LineRecord& baseline, const LineRecord& barrier,
                                        double origin_x, double lambda_min,
                                        double window_half_width) {
   if (!std::isfinite(origin_x)) {
@@ -155,7 +153,7 @@ Result<ReductionTable> reduction_ratio(const LineHistory& baseline, const LineHi
   for (std::size_t p = 0; p < table.rows.size(); ++p) {
     ReductionRow& row = table.rows[p];
     row.point = p;
-    row.x = baseline.positions[p].x;
+    row.x = baseline.nodes[p].position.x;
     row.x_prime = row.x - origin_x;
     row.x_prime_over_lambda_min = row.x_prime / lambda_min;
     row.peak_baseline = peak_baseline.value()[p];

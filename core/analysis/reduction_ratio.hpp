@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "common/status.hpp"
-#include "io/result_reader.hpp"
+#include "recorders/records.hpp"
 
 namespace ldem {
 
@@ -24,7 +24,7 @@ inline constexpr double kDefaultNormalisationWindow = 5.0;
 /// max over samples of |u_z| at each point: out[p] = max_s |displacement[s * P + p][2]|
 /// (m), 0 for a line without samples. kInvalidArgument when displacement does
 /// not hold sample_count() * point_count() rows. Pure.
-Result<std::vector<double>> peak_abs_uz(const LineHistory& line);
+Result<std::vector<double>> peak_abs_uz(const LineRecord& line);
 
 /// One point of the line.
 struct ReductionRow {
@@ -66,7 +66,7 @@ struct ReductionTable {
 /// own samples); durations that differ by more than one sample interval add a
 /// warning. kInvalidArgument also for a line without points or samples, for
 /// lambda_min not > 0, window_half_width < 0 or non-finite arguments. Pure.
-Result<ReductionTable> reduction_ratio(const LineHistory& baseline, const LineHistory& barrier,
+Result<ReductionTable> reduction_ratio(const LineRecord& baseline, const LineRecord& barrier,
                                        double origin_x, double lambda_min,
                                        double window_half_width = kDefaultNormalisationWindow);
 

@@ -12,29 +12,36 @@ namespace {
 
 namespace fs = std::filesystem;
 
-Status os_error(const std::string& what, const fs::path& path, int error) {
-  return Status(StatusCode::kUnavailable, "cannot " + what + " " + path.string() + ": " +
-                                              std::generic_category().message(error));
+Status os_error(const std::string& what, int error) {
+  return Status(StatusCode::kUnavailable,
+                "cannot " + what + ": " + std::generic_category().message(error));
 }
+
+}  // namespace
 
 Status fsync_path(const fs::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
-    return os_error("open to fsync", path, errno);
+    return os_error("open " + path.string() + " to fsync it", errno);
   }
   const int rc = ::fsync(fd);
   const int error = errno;
   ::close(fd);
-  return rc == 0 ? Status{} : os_error("fsync", path, error);
+  return rc == 0 ? Status{} : os_error("fsync " + path.string(), error);
 }
 
-}  // namespace
+Status rename_durably(const fs::path& from, const fs::path& to) {
+  if (::rename(from.c_str(), to.c_str()) != 0) {
+    return os_error("rename " + from.string() + " to " + to.filename().string(), errno);
+  }
+  return fsync_path(to.has_parent_path() ? to.parent_path() : fs::path("."));
+}
 
 Status write_file_atomically(const fs::path& path, const std::string& text) {
   const fs::path temporary = path.string() + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
-    return os_error("create", temporary, errno);
+    return os_error("create " + temporary.string(), errno);
   }
   std::size_t written = 0;
   while (written < text.size()) {
@@ -46,21 +53,20 @@ Status write_file_atomically(const fs::path& path, const std::string& text) {
       const int error = errno;
       (void)::close(fd);
       (void)::unlink(temporary.c_str());
-      return os_error("write", temporary, error);
+      return os_error("write " + temporary.string(), error);
     }
     written += static_cast<std::size_t>(n);
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     const int error = errno;
     (void)::unlink(temporary.c_str());
-    return os_error("write", temporary, error);
+    return os_error("write " + temporary.string(), error);
   }
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
-    const int error = errno;
+  Status renamed = rename_durably(temporary, path);
+  if (!renamed.ok() && ::access(temporary.c_str(), F_OK) == 0) {
     (void)::unlink(temporary.c_str());
-    return os_error("rename to", path, error);
   }
-  return fsync_path(path.has_parent_path() ? path.parent_path() : fs::path("."));
+  return renamed;
 }
 
 }  // namespace ldem

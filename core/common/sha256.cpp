@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "common/sha256.hpp"
 
+#include <fcntl.h>
 #include <openssl/evp.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
+#include <system_error>
+#include <vector>
 
 namespace ldem {
 
@@ -39,6 +44,30 @@ Sha256Digest Sha256::finish() {
 Sha256Digest sha256(std::string_view bytes) {
   Sha256 hash;
   hash.update(bytes.data(), bytes.size());
+  return hash.finish();
+}
+
+Result<Sha256Digest> sha256_of_file(const std::filesystem::path& path) {
+  auto failure = [&path](int error) {
+    return Status(StatusCode::kUnavailable,
+                  "cannot read " + path.string() + ": " + std::generic_category().message(error));
+  };
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return failure(errno);
+  Sha256 hash;
+  std::vector<char> buffer(std::size_t{1} << 20);
+  for (;;) {
+    const ssize_t got = ::read(fd, buffer.data(), buffer.size());
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      const int error = errno;
+      ::close(fd);
+      return failure(error);
+    }
+    if (got == 0) break;
+    hash.update(buffer.data(), std::size_t(got));
+  }
+  ::close(fd);
   return hash.finish();
 }
 

@@ -1,13 +1,17 @@
 // SPDX-License-Identifier: Apache-2.0
-// SHA-256 (OpenSSL's libcrypto) for checkpoint identities and integrity.
+// SHA-256 (OpenSSL's libcrypto): checkpoint identities and integrity, and the
+// hash of a result file that the daemon publishes and the client checks.
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <string_view>
+
+#include "common/status.hpp"
 
 namespace ldem {
 
@@ -32,6 +36,9 @@ class Sha256 {
 
 /// The SHA-256 of `bytes`.
 Sha256Digest sha256(std::string_view bytes);
+/// The SHA-256 of a whole file; kUnavailable naming the file and the OS
+/// reason when it cannot be read.
+Result<Sha256Digest> sha256_of_file(const std::filesystem::path& path);
 /// Lower-case hexadecimal, 64 characters.
 std::string to_hex(const Sha256Digest& digest);
 

@@ -84,3 +84,10 @@ class [[nodiscard]] Result {
 };
 
 }  // namespace ldem
+
+/// Returns the Status of `expr` from the enclosing function unless it is ok.
+#define LDEM_RETURN_IF_ERROR(expr)               \
+  do {                                           \
+    ::ldem::Status ldem_status_ = (expr);        \
+    if (!ldem_status_.ok()) return ldem_status_; \
+  } while (false)

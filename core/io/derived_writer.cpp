@@ -11,14 +11,6 @@ namespace {
 
 using hdf5::Handle;
 
-#define LDEM_DERIVED_RETURN_IF_ERROR(expr) \
-  do {                                     \
-    Status ldem_status_ = (expr);          \
-    if (!ldem_status_.ok()) {              \
-      return ldem_status_;                 \
-    }                                      \
-  } while (false)
-
 double or_nan(const std::optional<double>& value) {
   return value ? *value : std::numeric_limits<double>::quiet_NaN();
 }
@@ -45,10 +37,9 @@ Status write_excitations(hid_t derived, const std::vector<ExcitationHistory>& ex
     if (!g.ok()) {
       return g.status();
     }
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g->get(), "name", e.name));
-    LDEM_DERIVED_RETURN_IF_ERROR(
-        hdf5::write_doubles(g->get(), "time", e.time, {e.time.size()}, "s"));
-    LDEM_DERIVED_RETURN_IF_ERROR(
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g->get(), "name", e.name));
+    LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g->get(), "time", e.time, {e.time.size()}, "s"));
+    LDEM_RETURN_IF_ERROR(
         hdf5::write_doubles(g->get(), "value", e.value, {e.value.size()}, e.units.c_str()));
   }
   return {};
@@ -60,21 +51,17 @@ Status write_arrivals(hid_t derived, const ArrivalSummary& a) {
     return group.status();
   }
   const hid_t g = group->get();
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "source", a.source));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "source_point", xyz(a.source_point)));
-  LDEM_DERIVED_RETURN_IF_ERROR(
-      hdf5::write_attribute(g, "first_motion_phase", a.first_motion_phase));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "p_wave_speed", a.p_wave_speed));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "s_wave_speed", a.s_wave_speed));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "rayleigh_speed", a.rayleigh_speed));
-  LDEM_DERIVED_RETURN_IF_ERROR(
-      hdf5::write_attribute(g, "first_motion_fraction", a.first_motion_fraction));
-  LDEM_DERIVED_RETURN_IF_ERROR(
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "source", a.source));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "source_point", xyz(a.source_point)));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "first_motion_phase", a.first_motion_phase));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "p_wave_speed", a.p_wave_speed));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "s_wave_speed", a.s_wave_speed));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "rayleigh_speed", a.rayleigh_speed));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "first_motion_fraction", a.first_motion_fraction));
+  LDEM_RETURN_IF_ERROR(
       hdf5::write_attribute(g, "group_arrival_fraction", a.group_arrival_fraction));
-  LDEM_DERIVED_RETURN_IF_ERROR(
-      hdf5::write_attribute(g, "source_first_motion", a.source_first_motion));
-  LDEM_DERIVED_RETURN_IF_ERROR(
-      hdf5::write_attribute(g, "source_group_arrival", a.source_group_arrival));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "source_first_motion", a.source_first_motion));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "source_group_arrival", a.source_group_arrival));
 
   const hsize_t n = a.probes.size();
   std::vector<std::string> names;
@@ -93,16 +80,16 @@ Status write_arrivals(hid_t derived, const ArrivalSummary& a) {
     first_error.push_back(or_nan(p.first_motion_error));
     group_error.push_back(or_nan(p.group_arrival_error));
   }
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_strings(g, "probe", names));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "position", position, {n, 3}, "m"));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "distance", distance, {n}, "m"));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "phi", phi, {n}, "deg"));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "first_motion", first, {n}, "s"));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "group_arrival", group_arrival, {n}, "s"));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "theory_p", tp, {n}, "s"));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "theory_s", ts, {n}, "s"));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "theory_r", tr, {n}, "s"));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "first_motion_error", first_error, {n}, "1"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_strings(g, "probe", names));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "position", position, {n, 3}, "m"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "distance", distance, {n}, "m"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "phi", phi, {n}, "deg"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "first_motion", first, {n}, "s"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "group_arrival", group_arrival, {n}, "s"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "theory_p", tp, {n}, "s"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "theory_s", ts, {n}, "s"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "theory_r", tr, {n}, "s"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "first_motion_error", first_error, {n}, "1"));
   return hdf5::write_doubles(g, "group_arrival_error", group_error, {n}, "1");
 }
 
@@ -112,10 +99,10 @@ Status write_direction(hid_t derived, const DirectionAnalysis& d) {
     return group.status();
   }
   const hid_t g = group->get();
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "prefix", d.prefix));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "mean_speed", d.mean_speed));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "theory_speed", d.theory_speed));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "largest_deviation", d.largest_deviation));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "prefix", d.prefix));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "mean_speed", d.mean_speed));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "theory_speed", d.theory_speed));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "largest_deviation", d.largest_deviation));
   const hsize_t n = d.samples.size();
   std::vector<std::string> names;
   std::vector<double> phi, distance, travel, speed, normalised;
@@ -127,11 +114,11 @@ Status write_direction(hid_t derived, const DirectionAnalysis& d) {
     speed.push_back(s.speed);
     normalised.push_back(s.normalised);
   }
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_strings(g, "probe", names));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "phi", phi, {n}, "deg"));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "distance", distance, {n}, "m"));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "travel_time", travel, {n}, "s"));
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(g, "speed", speed, {n}, "m/s"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_strings(g, "probe", names));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "phi", phi, {n}, "deg"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "distance", distance, {n}, "m"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "travel_time", travel, {n}, "s"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "speed", speed, {n}, "m/s"));
   return hdf5::write_doubles(g, "normalised", normalised, {n}, "1");
 }
 
@@ -146,26 +133,25 @@ Status write_fk(hid_t derived, const std::vector<FkMap>& maps) {
       return line.status();
     }
     const hid_t g = line->get();
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "frequency_step", m.frequency_step));
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "wavenumber_step", m.wavenumber_step));
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "time_step", m.time_step));
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "spacing", m.spacing));
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "samples", double(m.samples)));
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "points", double(m.points)));
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "p_wave_speed", m.theory.p_wave_speed));
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "s_wave_speed", m.theory.s_wave_speed));
-    LDEM_DERIVED_RETURN_IF_ERROR(
-        hdf5::write_attribute(g, "rayleigh_speed", m.theory.rayleigh_speed));
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "peak", peak_triple(m.peak)));
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "peak_p", peak_triple(m.line_peaks[0])));
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "peak_s", peak_triple(m.line_peaks[1])));
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_attribute(g, "peak_r", peak_triple(m.line_peaks[2])));
-    LDEM_DERIVED_RETURN_IF_ERROR(
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "frequency_step", m.frequency_step));
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "wavenumber_step", m.wavenumber_step));
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "time_step", m.time_step));
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "spacing", m.spacing));
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "samples", double(m.samples)));
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "points", double(m.points)));
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "p_wave_speed", m.theory.p_wave_speed));
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "s_wave_speed", m.theory.s_wave_speed));
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "rayleigh_speed", m.theory.rayleigh_speed));
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "peak", peak_triple(m.peak)));
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "peak_p", peak_triple(m.line_peaks[0])));
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "peak_s", peak_triple(m.line_peaks[1])));
+    LDEM_RETURN_IF_ERROR(hdf5::write_attribute(g, "peak_r", peak_triple(m.line_peaks[2])));
+    LDEM_RETURN_IF_ERROR(
         hdf5::write_doubles(g, "frequency", m.frequency, {m.frequency.size()}, "Hz"));
-    LDEM_DERIVED_RETURN_IF_ERROR(
+    LDEM_RETURN_IF_ERROR(
         hdf5::write_doubles(g, "wavenumber", m.wavenumber, {m.wavenumber.size()}, "1/m"));
-    LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_doubles(
-        g, "amplitude", m.amplitude, {m.frequency.size(), m.wavenumber.size()}, "m"));
+    LDEM_RETURN_IF_ERROR(hdf5::write_doubles(g, "amplitude", m.amplitude,
+                                             {m.frequency.size(), m.wavenumber.size()}, "m"));
   }
   return {};
 }
@@ -178,17 +164,15 @@ Status write_derived(hid_t file, const DerivedProducts& derived) {
     return group.status();
   }
   const hid_t g = group->get();
-  LDEM_DERIVED_RETURN_IF_ERROR(hdf5::write_strings(g, "notes", derived.notes));
-  LDEM_DERIVED_RETURN_IF_ERROR(write_excitations(g, derived.excitations));
+  LDEM_RETURN_IF_ERROR(hdf5::write_strings(g, "notes", derived.notes));
+  LDEM_RETURN_IF_ERROR(write_excitations(g, derived.excitations));
   if (derived.arrivals) {
-    LDEM_DERIVED_RETURN_IF_ERROR(write_arrivals(g, *derived.arrivals));
+    LDEM_RETURN_IF_ERROR(write_arrivals(g, *derived.arrivals));
   }
   if (derived.direction) {
-    LDEM_DERIVED_RETURN_IF_ERROR(write_direction(g, *derived.direction));
+    LDEM_RETURN_IF_ERROR(write_direction(g, *derived.direction));
   }
   return write_fk(g, derived.fk_maps);
 }
 
 }  // namespace ldem
-
-#undef LDEM_DERIVED_RETURN_IF_ERROR

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <sstream>
 #include <system_error>
+#include <utility>
 
 namespace ldem::hdf5 {
 namespace {
@@ -22,52 +23,6 @@ herr_t collect_error(unsigned /*n*/, const H5E_error2_t* error, void* data) {
     *out = error->desc;
   }
   return 0;
-}
-
-Status write_error(const std::string& what) {
-  return Status(StatusCode::kUnavailable, what + ": " + error_reason());
-}
-
-Status read_error(const std::string& what) {
-  return Status(StatusCode::kDataLoss, what + ": " + error_reason());
-}
-
-Result<Handle> string_type() {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  if (!type.valid() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 ||
-      H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0) {
-    return write_error("cannot make the string type");
-  }
-  return type;
-}
-
-Result<Handle> simple_space(const std::vector<hsize_t>& dims) {
-  Handle space(dims.empty() ? H5Screate(H5S_SCALAR)
-                            : H5Screate_simple(int(dims.size()), dims.data(), nullptr),
-               H5Sclose);
-  if (!space.valid()) {
-    return write_error("cannot make a dataspace");
-  }
-  return space;
-}
-
-Status attach_units(hid_t dataset, const char* units) {
-  return write_attribute(dataset, "units", std::string(units));
-}
-
-Status write_raw_attribute(hid_t object, const char* name, hid_t file_type, hid_t memory_type,
-                           const void* values, const std::vector<hsize_t>& dims) {
-  Result<Handle> space = simple_space(dims);
-  if (!space.ok()) {
-    return space.status();
-  }
-  Handle attribute(H5Acreate2(object, name, file_type, space->get(), H5P_DEFAULT, H5P_DEFAULT),
-                   H5Aclose);
-  if (!attribute.valid() || H5Awrite(attribute.get(), memory_type, values) < 0 ||
-      attribute.close() < 0) {
-    return write_error(std::string("cannot write attribute ") + name);
-  }
-  return {};
 }
 
 Result<Handle> open_attribute(hid_t object, const char* name) {
@@ -107,6 +62,34 @@ std::string error_reason() {
   return message.empty() ? std::string("unknown HDF5 error") : message;
 }
 
+Status write_error(const std::string& what) {
+  return Status(StatusCode::kUnavailable, what + ": " + error_reason());
+}
+
+Status read_error(const std::string& what) {
+  return Status(StatusCode::kDataLoss, what + ": " + error_reason());
+}
+
+Result<Handle> string_type() {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  if (!type.valid() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 ||
+      H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0) {
+    return write_error("cannot make the string type");
+  }
+  return type;
+}
+
+Result<Handle> make_space(const std::vector<hsize_t>& dims, const std::vector<hsize_t>* maxdims) {
+  Handle space(dims.empty() ? H5Screate(H5S_SCALAR)
+                            : H5Screate_simple(static_cast<int>(dims.size()), dims.data(),
+                                               maxdims != nullptr ? maxdims->data() : nullptr),
+               H5Sclose);
+  if (!space.valid()) {
+    return write_error("cannot make a dataspace");
+  }
+  return space;
+}
+
 Result<Handle> open_result_read_only(const fs::path& file) {
   (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::error_code ec;
@@ -135,11 +118,12 @@ Result<Handle> open_result_read_only(const fs::path& file) {
 }
 
 bool exists(hid_t parent, const std::string& path) {
-  std::string prefix;
-  std::size_t start = 0;
+  // An absolute path starts from the root group, "/".
+  std::string prefix = path.starts_with('/') ? "/" : "";
+  std::size_t start = prefix.size();
   while (start <= path.size()) {
     const std::size_t slash = std::min(path.find('/', start), path.size());
-    if (!prefix.empty()) {
+    if (!prefix.empty() && prefix.back() != '/') {
       prefix += '/';
     }
     prefix.append(path, start, slash - start);
@@ -178,6 +162,54 @@ Result<Handle> open_group(hid_t parent, const std::string& path) {
   return group;
 }
 
+Result<Handle> create_dataset(hid_t parent, const std::string& name, hid_t file_type,
+                              const std::vector<hsize_t>& dims, const std::vector<hsize_t>& chunk,
+                              bool extendible, const char* units) {
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (!dcpl.valid()) {
+    return write_error("cannot make the creation properties of " + name);
+  }
+  std::vector<hsize_t> maxdims = dims;
+  if (!chunk.empty()) {
+    if (extendible) {
+      maxdims[0] = H5S_UNLIMITED;
+    }
+    if (H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) < 0 ||
+        H5Pset_shuffle(dcpl.get()) < 0 || H5Pset_deflate(dcpl.get(), kDeflateLevel) < 0) {
+      return write_error("cannot set the chunking of " + name);
+    }
+  }
+  Result<Handle> space = make_space(dims, &maxdims);
+  if (!space.ok()) {
+    return space.status();
+  }
+  Handle dataset(H5Dcreate2(parent, name.c_str(), file_type, space->get(), H5P_DEFAULT, dcpl.get(),
+                            H5P_DEFAULT),
+                 H5Dclose);
+  if (!dataset.valid()) {
+    return write_error("cannot create dataset " + name);
+  }
+  LDEM_RETURN_IF_ERROR(write_attribute(dataset.get(), "units", std::string(units)));
+  return dataset;
+}
+
+Status write_dataset(hid_t parent, const std::string& name, hid_t file_type, hid_t memory_type,
+                     const void* values, hsize_t count, const std::vector<hsize_t>& dims,
+                     const std::vector<hsize_t>& chunk, bool extendible, const char* units) {
+  Result<Handle> dataset = create_dataset(parent, name, file_type, dims, chunk, extendible, units);
+  if (!dataset.ok()) {
+    return dataset.status();
+  }
+  if (count > 0 &&
+      H5Dwrite(dataset->get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0) {
+    return write_error("cannot write dataset " + name);
+  }
+  if (dataset->close() < 0) {
+    return write_error("cannot close dataset " + name);
+  }
+  return {};
+}
+
 Status write_doubles(hid_t parent, const std::string& name, const std::vector<double>& values,
                      const std::vector<hsize_t>& dims, const char* units) {
   hsize_t count = 1;
@@ -189,83 +221,126 @@ Status write_doubles(hid_t parent, const std::string& name, const std::vector<do
                                                     std::to_string(values.size()) + " values for " +
                                                     std::to_string(count));
   }
-  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (!dcpl.valid()) {
-    return write_error("cannot make the creation properties of " + name);
-  }
+  std::vector<hsize_t> chunk;
   if (count > kCompressAbove && !dims.empty()) {
     // Whole rows of the first dimension, about 64 Ki values a chunk.
-    std::vector<hsize_t> chunk = dims;
+    chunk = dims;
     const hsize_t row = count / dims[0];
     chunk[0] = std::clamp<hsize_t>((hsize_t{1} << 16) / std::max<hsize_t>(row, 1), 1, dims[0]);
-    if (H5Pset_chunk(dcpl.get(), int(chunk.size()), chunk.data()) < 0 ||
-        H5Pset_shuffle(dcpl.get()) < 0 || H5Pset_deflate(dcpl.get(), kDeflateLevel) < 0) {
-      return write_error("cannot set the chunking of " + name);
-    }
   }
-  Result<Handle> space = simple_space(dims);
-  if (!space.ok()) {
-    return space.status();
-  }
-  Handle dataset(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space->get(), H5P_DEFAULT,
-                            dcpl.get(), H5P_DEFAULT),
-                 H5Dclose);
-  if (!dataset.valid()) {
-    return write_error("cannot create dataset " + name);
-  }
-  if (count > 0 && H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                            values.data()) < 0) {
-    return write_error("cannot write dataset " + name);
-  }
-  if (Status s = attach_units(dataset.get(), units); !s.ok()) {
-    return s;
-  }
-  if (dataset.close() < 0) {
-    return write_error("cannot close dataset " + name);
-  }
-  return {};
+  return write_dataset(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), count, dims,
+                       chunk, false, units);
 }
 
-Status write_strings(hid_t parent, const std::string& name,
-                     const std::vector<std::string>& values) {
+Status write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& values,
+                     bool scalar) {
   Result<Handle> type = string_type();
   if (!type.ok()) {
     return type.status();
   }
-  Result<Handle> space = simple_space({values.size()});
+  const std::vector<hsize_t> dims =
+      scalar ? std::vector<hsize_t>{} : std::vector<hsize_t>{values.size()};
+  std::vector<const char*> pointers;
+  pointers.reserve(values.size());
+  for (const std::string& value : values) {
+    pointers.push_back(value.c_str());
+  }
+  return write_dataset(parent, name, type->get(), type->get(), pointers.data(), pointers.size(),
+                       dims, {}, false, "1");
+}
+
+namespace {
+
+/// Row `row` of a dataset (of shape `row_dims`) selected in its file space,
+/// and a memory space of that shape.
+struct RowSelection {
+  Handle file_space;
+  Handle memory_space;
+};
+
+Result<RowSelection> select_row(hid_t dataset, const std::string& path, hsize_t row,
+                                const std::vector<hsize_t>& row_dims) {
+  std::vector<hsize_t> start{row}, count{1};
+  count.insert(count.end(), row_dims.begin(), row_dims.end());
+  start.resize(count.size(), 0);
+  Handle file_space(H5Dget_space(dataset), H5Sclose);
+  if (!file_space.valid() || H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(),
+                                                 nullptr, count.data(), nullptr) < 0) {
+    return write_error("cannot select a row of dataset " + path);
+  }
+  Result<Handle> memory_space = make_space(count);
+  if (!memory_space.ok()) {
+    return memory_space.status();
+  }
+  return RowSelection{std::move(file_space), std::move(memory_space).value()};
+}
+
+}  // namespace
+
+Status append_row(hid_t parent, const std::string& path, hid_t memory_type, const void* values,
+                  hsize_t row, const std::vector<hsize_t>& row_dims) {
+  Handle dataset(H5Dopen2(parent, path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dataset.valid()) {
+    return write_error("cannot open dataset " + path);
+  }
+  std::vector<hsize_t> dims{row + 1};
+  dims.insert(dims.end(), row_dims.begin(), row_dims.end());
+  if (H5Dset_extent(dataset.get(), dims.data()) < 0) {
+    return write_error("cannot extend dataset " + path);
+  }
+  Result<RowSelection> selection = select_row(dataset.get(), path, row, row_dims);
+  if (!selection.ok()) {
+    return selection.status();
+  }
+  if (H5Dwrite(dataset.get(), memory_type, selection->memory_space.get(),
+               selection->file_space.get(), H5P_DEFAULT, values) < 0 ||
+      dataset.close() < 0) {
+    return write_error("cannot write dataset " + path);
+  }
+  return {};
+}
+
+Status read_row(hid_t parent, const std::string& path, hid_t memory_type, void* into, hsize_t row,
+                const std::vector<hsize_t>& row_dims) {
+  Handle dataset(H5Dopen2(parent, path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dataset.valid()) {
+    return write_error("cannot open dataset " + path);
+  }
+  Result<RowSelection> selection = select_row(dataset.get(), path, row, row_dims);
+  if (!selection.ok()) {
+    return selection.status();
+  }
+  if (H5Dread(dataset.get(), memory_type, selection->memory_space.get(),
+              selection->file_space.get(), H5P_DEFAULT, into) < 0) {
+    return write_error("cannot read dataset " + path);
+  }
+  return {};
+}
+
+Status write_attribute(hid_t object, const char* name, hid_t file_type, hid_t memory_type,
+                       const void* values, const std::vector<hsize_t>& dims) {
+  Result<Handle> space = make_space(dims);
   if (!space.ok()) {
     return space.status();
   }
-  Handle dataset(H5Dcreate2(parent, name.c_str(), type->get(), space->get(), H5P_DEFAULT,
-                            H5P_DEFAULT, H5P_DEFAULT),
-                 H5Dclose);
-  if (!dataset.valid()) {
-    return write_error("cannot create dataset " + name);
+  Handle attribute(H5Acreate2(object, name, file_type, space->get(), H5P_DEFAULT, H5P_DEFAULT),
+                   H5Aclose);
+  if (!attribute.valid()) {
+    return write_error(std::string("cannot create attribute ") + name);
   }
-  std::vector<const char*> pointers;
-  for (const std::string& v : values) {
-    pointers.push_back(v.c_str());
-  }
-  if (!pointers.empty() &&
-      H5Dwrite(dataset.get(), type->get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()) < 0) {
-    return write_error("cannot write dataset " + name);
-  }
-  if (Status s = attach_units(dataset.get(), "1"); !s.ok()) {
-    return s;
-  }
-  if (dataset.close() < 0) {
-    return write_error("cannot close dataset " + name);
+  if (H5Awrite(attribute.get(), memory_type, values) < 0 || attribute.close() < 0) {
+    return write_error(std::string("cannot write attribute ") + name);
   }
   return {};
 }
 
 Status write_attribute(hid_t object, const char* name, double value) {
-  return write_raw_attribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, {});
+  return write_scalar_attribute(object, name, value);
 }
 
 Status write_attribute(hid_t object, const char* name, const std::vector<double>& values) {
-  return write_raw_attribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(),
-                             {values.size()});
+  return write_attribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(),
+                         {values.size()});
 }
 
 Status write_attribute(hid_t object, const char* name, const std::string& value) {
@@ -274,7 +349,7 @@ Status write_attribute(hid_t object, const char* name, const std::string& value)
     return type.status();
   }
   const char* text = value.c_str();
-  return write_raw_attribute(object, name, type->get(), type->get(), &text, {});
+  return write_attribute(object, name, type->get(), type->get(), &text, {});
 }
 
 Result<std::vector<double>> read_doubles(hid_t parent, const std::string& path,

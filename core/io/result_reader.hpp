@@ -3,33 +3,18 @@
 // docs/results.md): one line probe's history, and /model attributes.
 #pragma once
 
-#include <array>
-#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
-#include <vector>
 
 #include "common/status.hpp"
-#include "model/model.hpp"
+#include "recorders/records.hpp"
 
 namespace ldem {
 
-/// One line probe's history as stored under /lines/<name>: `n` samples of `P`
-/// points. displacement[s * P + p] is point p at sample s (x, y, z), in m.
-struct LineHistory {
-  std::string name;
-  std::vector<double> time;                         // s, (n)
-  std::vector<Vec3> positions;                      // m, (P): where each recorded node is
-  std::vector<Vec3> requested_points;               // m, (P): the points asked for
-  std::vector<std::array<double, 3>> displacement;  // m, (n * P)
-
-  std::size_t point_count() const { return positions.size(); }
-  std::size_t sample_count() const { return time.size(); }
-};
-
-/// Reads /lines/<line> of a finished result file: time, positions,
-/// requested_points and displacement (velocity is not read).
+/// Reads /lines/<line> of a finished result file into the record the probe
+/// recorder wrote: time, each node's position and requested point, and
+/// displacement (velocity and the node indices are not read).
 ///
 /// Errors name the file and the dataset: kNotFound when the file does not
 /// exist or has no such line (the message lists the lines it has);
@@ -38,7 +23,7 @@ struct LineHistory {
 /// dataset is missing or has the wrong shape. HDF5's automatic error printing
 /// is turned off on the calling thread. Thread-safe only with a thread-safe
 /// HDF5 build.
-Result<LineHistory> read_line(const std::filesystem::path& file, std::string_view line);
+Result<LineRecord> read_line(const std::filesystem::path& file, std::string_view line);
 
 /// Reads one scalar numeric attribute of /model (e.g. "lambda_min", "dt"),
 /// converted to double.

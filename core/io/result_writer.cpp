@@ -4,10 +4,10 @@
 // (STYLE 2.5); the layout is docs/results.md.
 #include "io/result_writer.hpp"
 
+#include "common/atomic_file.hpp"
 #include "io/derived_writer.hpp"
-#include "io/hdf5_handle.hpp"
+#include "io/hdf5_access.hpp"
 
-#include <fcntl.h>
 #include <hdf5.h>
 #include <unistd.h>
 
@@ -34,7 +34,6 @@ static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double),
               "rows of 3 doubles are written straight from std::array");
 
 constexpr std::uint32_t kFormatVersion = 1;
-constexpr unsigned kDeflateLevel = 4;
 // Series chunks: whole rows, at most 4096 of them and about 1 MiB, so a reader
 // of a short window decompresses little and small series stay one chunk.
 constexpr hsize_t kMaxChunkRows = 4096;
@@ -46,28 +45,6 @@ constexpr hsize_t kMaxSnapshotChunkBytes = hsize_t{256} << 20;
 constexpr hsize_t kSnapshotIndexChunkRows = 256;
 
 using hdf5::Handle;
-
-herr_t collect_error(unsigned /*n*/, const H5E_error2_t* error, void* data) {
-  auto* out = static_cast<std::vector<std::string>*>(data);
-  if (error->desc != nullptr && error->desc[0] != '\0') {
-    out->emplace_back(error->desc);
-  }
-  return 0;
-}
-
-/// The innermost message of the calling thread's HDF5 error stack, which is the
-/// one that names the file and the OS error (errno, message) where there is one.
-/// H5E calls do not clear the stack, so this must run before any other H5 call.
-std::string hdf5_reason() {
-  std::vector<std::string> messages;
-  (void)H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_error, &messages);
-  (void)H5Eclear2(H5E_DEFAULT);
-  return messages.empty() ? std::string("unknown HDF5 error") : messages.front();
-}
-
-Status h5_error(const std::string& what) {
-  return Status(StatusCode::kUnavailable, what + ": " + hdf5_reason());
-}
 
 Status os_error(const std::string& what, int error) {
   return Status(StatusCode::kUnavailable, what + ": " + std::generic_category().message(error));
@@ -84,118 +61,8 @@ Status about(const fs::path& path, Status status) {
                 status.reason(), status.violations());
 }
 
-#define LDEM_WRITER_RETURN_IF_ERROR(expr) \
-  do {                                    \
-    Status ldem_status_ = (expr);         \
-    if (!ldem_status_.ok()) {             \
-      return ldem_status_;                \
-    }                                     \
-  } while (false)
-
-template <typename T>
-struct H5Types;
-template <>
-struct H5Types<double> {
-  static hid_t file() { return H5T_IEEE_F64LE; }
-  static hid_t memory() { return H5T_NATIVE_DOUBLE; }
-};
-template <>
-struct H5Types<std::uint64_t> {
-  static hid_t file() { return H5T_STD_U64LE; }
-  static hid_t memory() { return H5T_NATIVE_UINT64; }
-};
-template <>
-struct H5Types<std::uint32_t> {
-  static hid_t file() { return H5T_STD_U32LE; }
-  static hid_t memory() { return H5T_NATIVE_UINT32; }
-};
-template <>
-struct H5Types<std::int32_t> {
-  static hid_t file() { return H5T_STD_I32LE; }
-  static hid_t memory() { return H5T_NATIVE_INT32; }
-};
-template <>
-struct H5Types<std::uint16_t> {
-  static hid_t file() { return H5T_STD_U16LE; }
-  static hid_t memory() { return H5T_NATIVE_UINT16; }
-};
-template <>
-struct H5Types<std::uint8_t> {
-  static hid_t file() { return H5T_STD_U8LE; }
-  static hid_t memory() { return H5T_NATIVE_UINT8; }
-};
-
-/// Variable-length UTF-8 strings: h5py reads them as str (attributes) or with
-/// .asstr() (datasets), and no length limit has to be chosen.
-Result<Handle> string_type() {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  if (!type.valid()) {
-    return h5_error("cannot make the string type");
-  }
-  if (H5Tset_size(type.get(), H5T_VARIABLE) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0) {
-    return h5_error("cannot make the string type");
-  }
-  return type;
-}
-
-Result<Handle> make_space(const std::vector<hsize_t>& dims, const std::vector<hsize_t>* maxdims) {
-  Handle space(dims.empty() ? H5Screate(H5S_SCALAR)
-                            : H5Screate_simple(static_cast<int>(dims.size()), dims.data(),
-                                               maxdims != nullptr ? maxdims->data() : nullptr),
-               H5Sclose);
-  if (!space.valid()) {
-    return h5_error("cannot make a dataspace");
-  }
-  return space;
-}
-
-Result<Handle> make_group(hid_t parent, const std::string& name) {
-  Handle group(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-  if (!group.valid()) {
-    return h5_error("cannot create group " + name);
-  }
-  return group;
-}
-
-Status write_attribute(hid_t object, const char* name, hid_t file_type, hid_t memory_type,
-                       const void* values, const std::vector<hsize_t>& dims) {
-  Result<Handle> space = make_space(dims, nullptr);
-  if (!space.ok()) {
-    return space.status();
-  }
-  Handle attribute(H5Acreate2(object, name, file_type, space->get(), H5P_DEFAULT, H5P_DEFAULT),
-                   H5Aclose);
-  if (!attribute.valid()) {
-    return h5_error(std::string("cannot create attribute ") + name);
-  }
-  if (H5Awrite(attribute.get(), memory_type, values) < 0 || attribute.close() < 0) {
-    return h5_error(std::string("cannot write attribute ") + name);
-  }
-  return {};
-}
-
-template <typename T>
-Status scalar_attribute(hid_t object, const char* name, T value) {
-  return write_attribute(object, name, H5Types<T>::file(), H5Types<T>::memory(), &value, {});
-}
-
-template <typename T, std::size_t N>
-Status array_attribute(hid_t object, const char* name, const std::array<T, N>& values) {
-  return write_attribute(object, name, H5Types<T>::file(), H5Types<T>::memory(), values.data(),
-                         {N});
-}
-
 Status vec3_attribute(hid_t object, const char* name, const Vec3& v) {
-  return array_attribute(object, name, std::array<double, 3>{v.x, v.y, v.z});
-}
-
-Status string_attribute(hid_t object, const char* name, const std::string& value) {
-  Result<Handle> type = string_type();
-  if (!type.ok()) {
-    return type.status();
-  }
-  const char* text = value.c_str();
-  return write_attribute(object, name, type->get(), type->get(), &text, {});
+  return hdf5::write_array_attribute(object, name, std::array<double, 3>{v.x, v.y, v.z});
 }
 
 /// How a dataset is stored.
@@ -214,40 +81,6 @@ hsize_t chunk_rows(const std::vector<hsize_t>& dims, hsize_t element_bytes) {
   }
   const hsize_t by_bytes = std::max<hsize_t>(1, kMaxChunkBytes / std::max<hsize_t>(1, row_bytes));
   return std::max<hsize_t>(1, std::min({dims[0], kMaxChunkRows, by_bytes}));
-}
-
-/// Creates a dataset with its `units` attribute. `chunk` (one entry per
-/// dimension) selects chunked, compressed storage; `extendible` makes the
-/// first dimension unlimited.
-Result<Handle> create_dataset(hid_t parent, const std::string& name, hid_t file_type,
-                              const std::vector<hsize_t>& dims, const std::vector<hsize_t>& chunk,
-                              bool extendible, const char* units) {
-  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (!dcpl.valid()) {
-    return h5_error("cannot make the creation properties of " + name);
-  }
-  std::vector<hsize_t> maxdims = dims;
-  if (!chunk.empty()) {
-    if (extendible) {
-      maxdims[0] = H5S_UNLIMITED;
-    }
-    if (H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) < 0 ||
-        H5Pset_shuffle(dcpl.get()) < 0 || H5Pset_deflate(dcpl.get(), kDeflateLevel) < 0) {
-      return h5_error("cannot set the chunking of " + name);
-    }
-  }
-  Result<Handle> space = make_space(dims, &maxdims);
-  if (!space.ok()) {
-    return space.status();
-  }
-  Handle dataset(H5Dcreate2(parent, name.c_str(), file_type, space->get(), H5P_DEFAULT, dcpl.get(),
-                            H5P_DEFAULT),
-                 H5Dclose);
-  if (!dataset.valid()) {
-    return h5_error("cannot create dataset " + name);
-  }
-  LDEM_WRITER_RETURN_IF_ERROR(string_attribute(dataset.get(), "units", units));
-  return dataset;
 }
 
 /// Writes a whole dataset of `dims` from `values` (row-major, last index fastest).
@@ -270,47 +103,8 @@ Status write_dataset(hid_t parent, const std::string& name, const T* values,
     chunk = dims;
     chunk[0] = chunk_rows(dims, sizeof(T));
   }
-  Result<Handle> dataset = create_dataset(parent, name, H5Types<T>::file(), dims, chunk,
-                                          storage == Storage::kSeries && chunked, units);
-  if (!dataset.ok()) {
-    return dataset.status();
-  }
-  if (count > 0 &&
-      H5Dwrite(dataset->get(), H5Types<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0) {
-    return h5_error("cannot write dataset " + name);
-  }
-  if (dataset->close() < 0) {
-    return h5_error("cannot close dataset " + name);
-  }
-  return {};
-}
-
-/// A 1-D dataset of variable-length strings (a scalar one if `scalar`).
-Status write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& values,
-                     bool scalar) {
-  Result<Handle> type = string_type();
-  if (!type.ok()) {
-    return type.status();
-  }
-  const std::vector<hsize_t> dims =
-      scalar ? std::vector<hsize_t>{} : std::vector<hsize_t>{values.size()};
-  Result<Handle> dataset = create_dataset(parent, name, type->get(), dims, {}, false, "1");
-  if (!dataset.ok()) {
-    return dataset.status();
-  }
-  std::vector<const char*> pointers;
-  pointers.reserve(values.size());
-  for (const std::string& value : values) {
-    pointers.push_back(value.c_str());
-  }
-  if (!pointers.empty() &&
-      H5Dwrite(dataset->get(), type->get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()) < 0) {
-    return h5_error("cannot write dataset " + name);
-  }
-  if (dataset->close() < 0) {
-    return h5_error("cannot close dataset " + name);
-  }
-  return {};
+  return hdf5::write_dataset(parent, name, values, dims, chunk,
+                             storage == Storage::kSeries && chunked, units);
 }
 
 /// The four snapshot fields: name, units, whether a corner field.
@@ -334,19 +128,19 @@ std::vector<hsize_t> snapshot_row(const LatticeGrid& grid, bool corner) {
 }
 
 Status create_snapshots(hid_t file, const LatticeGrid& grid) {
-  Result<Handle> group = make_group(file, "snapshots");
+  Result<Handle> group = hdf5::create_group(file, "snapshots");
   if (!group.ok()) {
     return group.status();
   }
   {
     const std::vector<hsize_t> dims{0}, chunk{kSnapshotIndexChunkRows};
-    Result<Handle> time =
-        create_dataset(group->get(), "time", H5Types<double>::file(), dims, chunk, true, "s");
+    Result<Handle> time = hdf5::create_dataset(group->get(), "time", hdf5::Types<double>::file(),
+                                               dims, chunk, true, "s");
     if (!time.ok()) {
       return time.status();
     }
-    Result<Handle> step = create_dataset(group->get(), "step", H5Types<std::uint64_t>::file(), dims,
-                                         chunk, true, "1");
+    Result<Handle> step = hdf5::create_dataset(
+        group->get(), "step", hdf5::Types<std::uint64_t>::file(), dims, chunk, true, "1");
     if (!step.ok()) {
       return step.status();
     }
@@ -359,42 +153,11 @@ Status create_snapshots(hid_t file, const LatticeGrid& grid) {
     chunk[0] = 1;
     const hsize_t slab_bytes = row[1] * row[2] * row[3] * sizeof(double);
     chunk[1] = std::clamp<hsize_t>(kMaxSnapshotChunkBytes / slab_bytes, 1, row[0]);
-    Result<Handle> dataset = create_dataset(group->get(), field.name, H5Types<double>::file(), dims,
-                                            chunk, true, field.units);
+    Result<Handle> dataset = hdf5::create_dataset(
+        group->get(), field.name, hdf5::Types<double>::file(), dims, chunk, true, field.units);
     if (!dataset.ok()) {
       return dataset.status();
     }
-  }
-  return {};
-}
-
-/// Grows the extendible dataset at `path` by one row and writes `values` into it.
-Status append_row(hid_t file, const std::string& path, hid_t memory_type, const void* values,
-                  hsize_t row, const std::vector<hsize_t>& row_dims) {
-  Handle dataset(H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!dataset.valid()) {
-    return h5_error("cannot open dataset " + path);
-  }
-  std::vector<hsize_t> dims{row + 1}, start{row}, count{1};
-  dims.insert(dims.end(), row_dims.begin(), row_dims.end());
-  count.insert(count.end(), row_dims.begin(), row_dims.end());
-  start.resize(dims.size(), 0);
-  if (H5Dset_extent(dataset.get(), dims.data()) < 0) {
-    return h5_error("cannot extend dataset " + path);
-  }
-  Handle file_space(H5Dget_space(dataset.get()), H5Sclose);
-  if (!file_space.valid() || H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(),
-                                                 nullptr, count.data(), nullptr) < 0) {
-    return h5_error("cannot select a row of dataset " + path);
-  }
-  Result<Handle> memory_space = make_space(count, nullptr);
-  if (!memory_space.ok()) {
-    return memory_space.status();
-  }
-  if (H5Dwrite(dataset.get(), memory_type, memory_space->get(), file_space.get(), H5P_DEFAULT,
-               values) < 0 ||
-      dataset.close() < 0) {
-    return h5_error("cannot write dataset " + path);
   }
   return {};
 }
@@ -411,7 +174,7 @@ std::string utc_now_iso8601() {
 /// /stages: name, start and end time of each loading stage (one unnamed
 /// stage for a scenario without stages).
 Status write_stages(hid_t file, const std::vector<StageModel>& stages) {
-  Result<Handle> group = make_group(file, "stages");
+  Result<Handle> group = hdf5::create_group(file, "stages");
   if (!group.ok()) {
     return group.status();
   }
@@ -423,91 +186,104 @@ Status write_stages(hid_t file, const std::vector<StageModel>& stages) {
     end.push_back(s.end_time);
   }
   const hsize_t n = stages.size();
-  LDEM_WRITER_RETURN_IF_ERROR(write_strings(group->get(), "name", names, false));
-  LDEM_WRITER_RETURN_IF_ERROR(
+  LDEM_RETURN_IF_ERROR(hdf5::write_strings(group->get(), "name", names, false));
+  LDEM_RETURN_IF_ERROR(
       write_dataset(group->get(), "start_time", start.data(), {n}, "s", Storage::kContiguous));
   return write_dataset(group->get(), "end_time", end.data(), {n}, "s", Storage::kContiguous);
 }
 
+/// The root attributes.
+Status write_root(hid_t file, const Model& model) {
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(file, "software", "ldem"));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(file, "software_version", LDEM_VERSION));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(file, "scenario_name", model.name));
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(file, "created", utc_now_iso8601()));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(file, "format_version", kFormatVersion));
+  return {};
+}
+
+/// /scenario: the scenario's canonical text.
+Status write_scenario(hid_t file, const Model& model) {
+  Result<Handle> scenario = hdf5::create_group(file, "scenario");
+  if (!scenario.ok()) {
+    return scenario.status();
+  }
+  LDEM_RETURN_IF_ERROR(hdf5::write_strings(scenario->get(), "text", {model.scenario_text}, true));
+  return {};
+}
+
+/// /model: the facts of the validated model.
+Status write_model(hid_t file, const ModelReport& r) {
+  Result<Handle> group = hdf5::create_group(file, "model");
+  if (!group.ok()) {
+    return group.status();
+  }
+  const hid_t g = group->get();
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "cells", r.cells));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "nodes", r.nodes));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "bars", r.bars));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "dt", r.dt));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "dt_limit", r.dt_limit));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "steps", r.steps));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "lambda_min", r.lambda_min));
+  LDEM_RETURN_IF_ERROR(
+      hdf5::write_scalar_attribute(g, "cells_per_wavelength", r.cells_per_wavelength));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "highest_frequency", r.highest_frequency));
+  LDEM_RETURN_IF_ERROR(
+      hdf5::write_scalar_attribute(g, "memory_estimate_bytes", r.memory_estimate_bytes));
+  LDEM_RETURN_IF_ERROR(hdf5::write_strings(g, "warnings", r.warnings, false));
+  return {};
+}
+
+/// /lattice: the grid, each cell's material and the materials.
+Status write_lattice(hid_t file, const Model& model, const Lattice& lattice) {
+  Result<Handle> group = hdf5::create_group(file, "lattice");
+  if (!group.ok()) {
+    return group.status();
+  }
+  const hid_t g = group->get();
+  const LatticeGrid& grid = lattice.grid;
+  LDEM_RETURN_IF_ERROR(vec3_attribute(g, "origin", lattice.origin));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "cell_size", lattice.cell_size));
+  LDEM_RETURN_IF_ERROR(hdf5::write_array_attribute(
+      g, "cells", std::array<std::uint32_t, 3>{grid.nx, grid.ny, grid.nz}));
+  LDEM_RETURN_IF_ERROR(write_dataset(g, "cell_material", model.cell_material.data(),
+                                     {grid.nz, grid.ny, grid.nx}, "1", Storage::kCompressed));
+
+  Result<Handle> materials = hdf5::create_group(g, "materials");
+  if (!materials.ok()) {
+    return materials.status();
+  }
+  const hid_t m = materials->get();
+  const hsize_t count = model.materials.size();
+  std::vector<std::string> names;
+  std::vector<double> young, poisson, density, damping;
+  for (const MaterialModel& material : model.materials) {
+    names.push_back(material.name);
+    young.push_back(material.young_modulus);
+    poisson.push_back(material.poisson_ratio);
+    density.push_back(material.density);
+    damping.push_back(material.damping_ratio);
+  }
+  LDEM_RETURN_IF_ERROR(hdf5::write_strings(m, "name", names, false));
+  LDEM_RETURN_IF_ERROR(
+      write_dataset(m, "young_modulus", young.data(), {count}, "Pa", Storage::kContiguous));
+  LDEM_RETURN_IF_ERROR(
+      write_dataset(m, "poisson_ratio", poisson.data(), {count}, "1", Storage::kContiguous));
+  LDEM_RETURN_IF_ERROR(
+      write_dataset(m, "density", density.data(), {count}, "kg/m^3", Storage::kContiguous));
+  LDEM_RETURN_IF_ERROR(
+      write_dataset(m, "damping_ratio", damping.data(), {count}, "1", Storage::kContiguous));
+  return {};
+}
+
+/// Everything written at create(): the groups known before the run.
 Status write_header(hid_t file, const Model& model, const Lattice& lattice) {
-  LDEM_WRITER_RETURN_IF_ERROR(string_attribute(file, "software", "ldem"));
-  LDEM_WRITER_RETURN_IF_ERROR(string_attribute(file, "software_version", LDEM_VERSION));
-  LDEM_WRITER_RETURN_IF_ERROR(string_attribute(file, "scenario_name", model.name));
-  LDEM_WRITER_RETURN_IF_ERROR(string_attribute(file, "created", utc_now_iso8601()));
-  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(file, "format_version", kFormatVersion));
-
-  {
-    Result<Handle> scenario = make_group(file, "scenario");
-    if (!scenario.ok()) {
-      return scenario.status();
-    }
-    LDEM_WRITER_RETURN_IF_ERROR(
-        write_strings(scenario->get(), "text", {model.scenario_text}, true));
-  }
-
-  {
-    Result<Handle> group = make_group(file, "model");
-    if (!group.ok()) {
-      return group.status();
-    }
-    const hid_t g = group->get();
-    const ModelReport& r = model.report;
-    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "cells", r.cells));
-    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "nodes", r.nodes));
-    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "bars", r.bars));
-    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "dt", r.dt));
-    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "dt_limit", r.dt_limit));
-    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "steps", r.steps));
-    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "lambda_min", r.lambda_min));
-    LDEM_WRITER_RETURN_IF_ERROR(
-        scalar_attribute(g, "cells_per_wavelength", r.cells_per_wavelength));
-    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "highest_frequency", r.highest_frequency));
-    LDEM_WRITER_RETURN_IF_ERROR(
-        scalar_attribute(g, "memory_estimate_bytes", r.memory_estimate_bytes));
-    LDEM_WRITER_RETURN_IF_ERROR(write_strings(g, "warnings", r.warnings, false));
-  }
-
-  {
-    Result<Handle> group = make_group(file, "lattice");
-    if (!group.ok()) {
-      return group.status();
-    }
-    const hid_t g = group->get();
-    const LatticeGrid& grid = lattice.grid;
-    LDEM_WRITER_RETURN_IF_ERROR(vec3_attribute(g, "origin", lattice.origin));
-    LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "cell_size", lattice.cell_size));
-    LDEM_WRITER_RETURN_IF_ERROR(
-        array_attribute(g, "cells", std::array<std::uint32_t, 3>{grid.nx, grid.ny, grid.nz}));
-    LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "cell_material", model.cell_material.data(),
-                                              {grid.nz, grid.ny, grid.nx}, "1",
-                                              Storage::kCompressed));
-
-    Result<Handle> materials = make_group(g, "materials");
-    if (!materials.ok()) {
-      return materials.status();
-    }
-    const hid_t m = materials->get();
-    const hsize_t count = model.materials.size();
-    std::vector<std::string> names;
-    std::vector<double> young, poisson, density, damping;
-    for (const MaterialModel& material : model.materials) {
-      names.push_back(material.name);
-      young.push_back(material.young_modulus);
-      poisson.push_back(material.poisson_ratio);
-      density.push_back(material.density);
-      damping.push_back(material.damping_ratio);
-    }
-    LDEM_WRITER_RETURN_IF_ERROR(write_strings(m, "name", names, false));
-    LDEM_WRITER_RETURN_IF_ERROR(
-        write_dataset(m, "young_modulus", young.data(), {count}, "Pa", Storage::kContiguous));
-    LDEM_WRITER_RETURN_IF_ERROR(
-        write_dataset(m, "poisson_ratio", poisson.data(), {count}, "1", Storage::kContiguous));
-    LDEM_WRITER_RETURN_IF_ERROR(
-        write_dataset(m, "density", density.data(), {count}, "kg/m^3", Storage::kContiguous));
-    LDEM_WRITER_RETURN_IF_ERROR(
-        write_dataset(m, "damping_ratio", damping.data(), {count}, "1", Storage::kContiguous));
-  }
-  LDEM_WRITER_RETURN_IF_ERROR(write_stages(file, model.stages));
+  LDEM_RETURN_IF_ERROR(write_root(file, model));
+  LDEM_RETURN_IF_ERROR(write_scenario(file, model));
+  LDEM_RETURN_IF_ERROR(write_model(file, model.report));
+  LDEM_RETURN_IF_ERROR(write_lattice(file, model, lattice));
+  LDEM_RETURN_IF_ERROR(write_stages(file, model.stages));
   return create_snapshots(file, lattice.grid);
 }
 
@@ -524,22 +300,21 @@ Status check_name(const std::string& kind, const std::string& name, std::set<std
 
 Status check_records(const RunRecords& records) {
   const EnergySeries& e = records.energy;
-  const std::size_t n = e.time.size();
-  if (e.kinetic.size() != n || e.elastic.size() != n || e.damping.size() != n ||
-      e.absorbed.size() != n || e.external_work.size() != n || e.residual.size() != n ||
-      e.fracture.size() != n) {
-    return invalid("energy series have different lengths");
+  for (const EnergyField& field : kEnergyFields) {
+    if ((e.*field.values).size() != e.size()) {
+      return invalid("energy series have different lengths");
+    }
   }
   std::set<std::string> names;
   for (const ProbeRecord& p : records.probes) {
-    LDEM_WRITER_RETURN_IF_ERROR(check_name("probe", p.name, names));
+    LDEM_RETURN_IF_ERROR(check_name("probe", p.name, names));
     if (p.displacement.size() != p.time.size() || p.velocity.size() != p.time.size()) {
       return invalid("probe " + p.name + ": displacement and velocity need one row per time");
     }
   }
   names.clear();
   for (const LineRecord& l : records.lines) {
-    LDEM_WRITER_RETURN_IF_ERROR(check_name("line", l.name, names));
+    LDEM_RETURN_IF_ERROR(check_name("line", l.name, names));
     const std::size_t rows = l.time.size() * l.nodes.size();
     if (l.displacement.size() != rows || l.velocity.size() != rows) {
       return invalid("line " + l.name +
@@ -554,68 +329,57 @@ const double* flat(const std::vector<std::array<double, 3>>& rows) {
 }
 
 Status write_node_attributes(hid_t group, const RecordedNode& node) {
-  LDEM_WRITER_RETURN_IF_ERROR(string_attribute(
+  LDEM_RETURN_IF_ERROR(hdf5::write_attribute(
       group, "node_kind", node.node.kind == NodeKind::Corner ? "corner" : "centre"));
-  LDEM_WRITER_RETURN_IF_ERROR(array_attribute(
+  LDEM_RETURN_IF_ERROR(hdf5::write_array_attribute(
       group, "node_index", std::array<std::uint32_t, 3>{node.node.i, node.node.j, node.node.k}));
-  LDEM_WRITER_RETURN_IF_ERROR(vec3_attribute(group, "position", node.position));
+  LDEM_RETURN_IF_ERROR(vec3_attribute(group, "position", node.position));
   return vec3_attribute(group, "requested_point", node.requested);
 }
 
 Status write_energy(hid_t file, const EnergySeries& e) {
-  Result<Handle> group = make_group(file, "energy");
+  Result<Handle> group = hdf5::create_group(file, "energy");
   if (!group.ok()) {
     return group.status();
   }
-  const std::vector<hsize_t> dims{e.time.size()};
-  const std::array<std::pair<const char*, const std::vector<double>*>, 8> series{{
-      {"time", &e.time},
-      {"kinetic", &e.kinetic},
-      {"elastic", &e.elastic},
-      {"damping", &e.damping},
-      {"absorbed", &e.absorbed},
-      {"fracture", &e.fracture},
-      {"external_work", &e.external_work},
-      {"residual", &e.residual},
-  }};
-  for (const auto& [name, values] : series) {
-    const char* units = values == &e.time ? "s" : "J";
-    LDEM_WRITER_RETURN_IF_ERROR(
-        write_dataset(group->get(), name, values->data(), dims, units, Storage::kSeries));
+  const std::vector<hsize_t> dims{e.size()};
+  for (const EnergyField& field : kEnergyFields) {
+    const char* units = field.values == &EnergySeries::time ? "s" : "J";
+    LDEM_RETURN_IF_ERROR(write_dataset(group->get(), field.name, (e.*field.values).data(), dims,
+                                       units, Storage::kSeries));
   }
   return {};
 }
 
 Status write_probes(hid_t file, const std::vector<ProbeRecord>& probes) {
-  Result<Handle> probes_group = make_group(file, "probes");
+  Result<Handle> probes_group = hdf5::create_group(file, "probes");
   if (!probes_group.ok()) {
     return probes_group.status();
   }
   for (const ProbeRecord& p : probes) {
-    Result<Handle> group = make_group(probes_group->get(), p.name);
+    Result<Handle> group = hdf5::create_group(probes_group->get(), p.name);
     if (!group.ok()) {
       return group.status();
     }
     const hid_t g = group->get();
     const hsize_t n = p.time.size();
-    LDEM_WRITER_RETURN_IF_ERROR(write_node_attributes(g, p.node));
-    LDEM_WRITER_RETURN_IF_ERROR(
-        write_dataset(g, "time", p.time.data(), {n}, "s", Storage::kSeries));
-    LDEM_WRITER_RETURN_IF_ERROR(
+    LDEM_RETURN_IF_ERROR(write_node_attributes(g, p.node));
+    LDEM_RETURN_IF_ERROR(write_dataset(g, "time", p.time.data(), {n}, "s", Storage::kSeries));
+    LDEM_RETURN_IF_ERROR(
         write_dataset(g, "displacement", flat(p.displacement), {n, 3}, "m", Storage::kSeries));
-    LDEM_WRITER_RETURN_IF_ERROR(
+    LDEM_RETURN_IF_ERROR(
         write_dataset(g, "velocity", flat(p.velocity), {n, 3}, "m/s", Storage::kSeries));
   }
   return {};
 }
 
 Status write_lines(hid_t file, const std::vector<LineRecord>& lines) {
-  Result<Handle> lines_group = make_group(file, "lines");
+  Result<Handle> lines_group = hdf5::create_group(file, "lines");
   if (!lines_group.ok()) {
     return lines_group.status();
   }
   for (const LineRecord& l : lines) {
-    Result<Handle> group = make_group(lines_group->get(), l.name);
+    Result<Handle> group = hdf5::create_group(lines_group->get(), l.name);
     if (!group.ok()) {
       return group.status();
     }
@@ -631,19 +395,18 @@ Status write_lines(hid_t file, const std::vector<LineRecord>& lines) {
       kinds.push_back(static_cast<std::uint8_t>(node.node.kind));
       indices.insert(indices.end(), {node.node.i, node.node.j, node.node.k});
     }
-    LDEM_WRITER_RETURN_IF_ERROR(
-        write_dataset(g, "time", l.time.data(), {n}, "s", Storage::kSeries));
-    LDEM_WRITER_RETURN_IF_ERROR(
+    LDEM_RETURN_IF_ERROR(write_dataset(g, "time", l.time.data(), {n}, "s", Storage::kSeries));
+    LDEM_RETURN_IF_ERROR(
         write_dataset(g, "positions", positions.data(), {points, 3}, "m", Storage::kContiguous));
-    LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "requested_points", requested.data(), {points, 3},
-                                              "m", Storage::kContiguous));
-    LDEM_WRITER_RETURN_IF_ERROR(
+    LDEM_RETURN_IF_ERROR(write_dataset(g, "requested_points", requested.data(), {points, 3}, "m",
+                                       Storage::kContiguous));
+    LDEM_RETURN_IF_ERROR(
         write_dataset(g, "node_kind", kinds.data(), {points}, "1", Storage::kContiguous));
-    LDEM_WRITER_RETURN_IF_ERROR(
+    LDEM_RETURN_IF_ERROR(
         write_dataset(g, "node_index", indices.data(), {points, 3}, "1", Storage::kContiguous));
-    LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "displacement", flat(l.displacement),
-                                              {n, points, 3}, "m", Storage::kSeries));
-    LDEM_WRITER_RETURN_IF_ERROR(
+    LDEM_RETURN_IF_ERROR(write_dataset(g, "displacement", flat(l.displacement), {n, points, 3}, "m",
+                                       Storage::kSeries));
+    LDEM_RETURN_IF_ERROR(
         write_dataset(g, "velocity", flat(l.velocity), {n, points, 3}, "m/s", Storage::kSeries));
   }
   return {};
@@ -652,68 +415,49 @@ Status write_lines(hid_t file, const std::vector<LineRecord>& lines) {
 /// /damage: one row per damageable bar (docs/results.md); absent without damage.
 Status write_damage(hid_t file, const DamageRecord& d) {
   if (d.empty()) return {};
-  Result<Handle> group = make_group(file, "damage");
+  Result<Handle> group = hdf5::create_group(file, "damage");
   if (!group.ok()) {
     return group.status();
   }
   const hid_t g = group->get();
   const hsize_t n = d.family.size();
   constexpr Storage kStore = Storage::kCompressed;
-  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "dissipated_energy", d.dissipated));
-  LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "family", d.family.data(), {n}, "1", kStore));
-  LDEM_WRITER_RETURN_IF_ERROR(
-      write_dataset(g, "start_node", d.start_node.data(), {n, 3}, "1", kStore));
-  LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "midpoint", d.midpoint.data(), {n, 3}, "m", kStore));
-  LDEM_WRITER_RETURN_IF_ERROR(
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "dissipated_energy", d.dissipated));
+  LDEM_RETURN_IF_ERROR(write_dataset(g, "family", d.family.data(), {n}, "1", kStore));
+  LDEM_RETURN_IF_ERROR(write_dataset(g, "start_node", d.start_node.data(), {n, 3}, "1", kStore));
+  LDEM_RETURN_IF_ERROR(write_dataset(g, "midpoint", d.midpoint.data(), {n, 3}, "m", kStore));
+  LDEM_RETURN_IF_ERROR(
       write_dataset(g, "fracture_energy", d.fracture_energy.data(), {n}, "J/m^2", kStore));
-  LDEM_WRITER_RETURN_IF_ERROR(
+  LDEM_RETURN_IF_ERROR(
       write_dataset(g, "fracture_area", d.fracture_area.data(), {n}, "m^2", kStore));
-  LDEM_WRITER_RETURN_IF_ERROR(
-      write_dataset(g, "peak_strain", d.peak_strain.data(), {n}, "1", kStore));
-  LDEM_WRITER_RETURN_IF_ERROR(
+  LDEM_RETURN_IF_ERROR(write_dataset(g, "peak_strain", d.peak_strain.data(), {n}, "1", kStore));
+  LDEM_RETURN_IF_ERROR(
       write_dataset(g, "rupture_strain", d.rupture_strain.data(), {n}, "1", kStore));
-  LDEM_WRITER_RETURN_IF_ERROR(
-      write_dataset(g, "max_strain", d.max_strain.data(), {n}, "1", kStore));
-  LDEM_WRITER_RETURN_IF_ERROR(
+  LDEM_RETURN_IF_ERROR(write_dataset(g, "max_strain", d.max_strain.data(), {n}, "1", kStore));
+  LDEM_RETURN_IF_ERROR(
       write_dataset(g, "stiffness_ratio", d.stiffness_ratio.data(), {n}, "1", kStore));
-  LDEM_WRITER_RETURN_IF_ERROR(write_dataset(g, "broken", d.broken.data(), {n}, "1", kStore));
+  LDEM_RETURN_IF_ERROR(write_dataset(g, "broken", d.broken.data(), {n}, "1", kStore));
   return write_dataset(g, "break_time", d.break_time.data(), {n}, "s", kStore);
 }
 
 Status write_run(hid_t file, const RunInfo& info) {
-  Result<Handle> group = make_group(file, "run");
+  Result<Handle> group = hdf5::create_group(file, "run");
   if (!group.ok()) {
     return group.status();
   }
   const hid_t g = group->get();
-  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "dt", info.dt));
-  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "dt_limit", info.dt_limit));
-  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "steps", info.steps));
-  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "end_time", info.end_time));
-  LDEM_WRITER_RETURN_IF_ERROR(scalar_attribute(g, "wall_seconds", info.wall_seconds));
-  LDEM_WRITER_RETURN_IF_ERROR(
-      scalar_attribute(g, "threads", static_cast<std::int32_t>(info.threads)));
-  LDEM_WRITER_RETURN_IF_ERROR(
-      scalar_attribute(g, "bar_updates_per_second", info.bar_updates_per_second));
-  LDEM_WRITER_RETURN_IF_ERROR(
-      scalar_attribute(g, "max_relative_residual", info.max_relative_residual));
-  return string_attribute(g, "geometry", info.geometry);
-}
-
-/// fsync of a file or a directory, so that its data (or the rename into it)
-/// survives a crash.
-Status fsync_path(const fs::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    return os_error("cannot open " + path.string() + " to fsync it", errno);
-  }
-  const int rc = ::fsync(fd);
-  const int error = errno;
-  ::close(fd);
-  if (rc != 0) {
-    return os_error("cannot fsync " + path.string(), error);
-  }
-  return {};
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "dt", info.dt));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "dt_limit", info.dt_limit));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "steps", info.steps));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "end_time", info.end_time));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "wall_seconds", info.wall_seconds));
+  LDEM_RETURN_IF_ERROR(
+      hdf5::write_scalar_attribute(g, "threads", static_cast<std::int32_t>(info.threads)));
+  LDEM_RETURN_IF_ERROR(
+      hdf5::write_scalar_attribute(g, "bar_updates_per_second", info.bar_updates_per_second));
+  LDEM_RETURN_IF_ERROR(
+      hdf5::write_scalar_attribute(g, "max_relative_residual", info.max_relative_residual));
+  return hdf5::write_attribute(g, "geometry", info.geometry);
 }
 
 fs::path directory_of(const fs::path& path) {
@@ -764,11 +508,11 @@ Result<std::unique_ptr<ResultWriter>> ResultWriter::create(const fs::path& final
   // Strong close: closing the file releases anything still open in it, so a
   // failed write never keeps the file (and its space) alive.
   if (!fapl.valid() || H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG) < 0) {
-    return about(final_path, h5_error("cannot make the file access properties"));
+    return about(final_path, hdf5::write_error("cannot make the file access properties"));
   }
   const hid_t file = H5Fcreate(partial_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
   if (file < 0) {
-    return about(final_path, h5_error("cannot create " + partial_path.string()));
+    return about(final_path, hdf5::write_error("cannot create " + partial_path.string()));
   }
   // From here the writer owns the file: an error below removes it on return.
   std::unique_ptr<ResultWriter> writer(
@@ -819,16 +563,18 @@ Status ResultWriter::write_snapshot(const Snapshot& snapshot) {
     }
   }
   const hsize_t row = snapshot_count_;
-  Status status = append_row(file_, "snapshots/time", H5T_NATIVE_DOUBLE, &snapshot.time, row, {});
+  Status status =
+      hdf5::append_row(file_, "snapshots/time", H5T_NATIVE_DOUBLE, &snapshot.time, row, {});
   if (status.ok()) {
-    status = append_row(file_, "snapshots/step", H5T_NATIVE_UINT64, &snapshot.step, row, {});
+    status = hdf5::append_row(file_, "snapshots/step", H5T_NATIVE_UINT64, &snapshot.step, row, {});
   }
   for (const SnapshotField& field : kSnapshotFields) {
     if (!status.ok()) {
       break;
     }
-    status = append_row(file_, std::string("snapshots/") + field.name, H5T_NATIVE_DOUBLE,
-                        (snapshot.*field.values).data(), row, snapshot_row(grid_, field.corner));
+    status =
+        hdf5::append_row(file_, std::string("snapshots/") + field.name, H5T_NATIVE_DOUBLE,
+                         (snapshot.*field.values).data(), row, snapshot_row(grid_, field.corner));
   }
   if (!status.ok()) {
     // The datasets may now differ in length: the file cannot be finished.
@@ -848,28 +594,8 @@ Result<Snapshot> ResultWriter::read_snapshot(std::uint64_t index) const {
                                          (file_ < 0 ? "closed)" : "open)")));
   }
   auto read_row = [&](const std::string& path, hid_t memory_type, void* into,
-                      const std::vector<hsize_t>& row_dims) -> Status {
-    Handle dataset(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), H5Dclose);
-    if (!dataset.valid()) {
-      return h5_error("cannot open dataset " + path);
-    }
-    std::vector<hsize_t> start{index}, count{1};
-    count.insert(count.end(), row_dims.begin(), row_dims.end());
-    start.resize(count.size(), 0);
-    Handle file_space(H5Dget_space(dataset.get()), H5Sclose);
-    if (!file_space.valid() || H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(),
-                                                   nullptr, count.data(), nullptr) < 0) {
-      return h5_error("cannot select a row of dataset " + path);
-    }
-    Result<Handle> memory_space = make_space(count, nullptr);
-    if (!memory_space.ok()) {
-      return memory_space.status();
-    }
-    if (H5Dread(dataset.get(), memory_type, memory_space->get(), file_space.get(), H5P_DEFAULT,
-                into) < 0) {
-      return h5_error("cannot read dataset " + path);
-    }
-    return {};
+                      const std::vector<hsize_t>& row_dims) {
+    return hdf5::read_row(file_, path, memory_type, into, index, row_dims);
   };
   Snapshot snapshot;
   Status status = read_row("snapshots/time", H5T_NATIVE_DOUBLE, &snapshot.time, {});
@@ -892,13 +618,14 @@ Result<Snapshot> ResultWriter::read_snapshot(std::uint64_t index) const {
   return snapshot;
 }
 
-Status ResultWriter::finish(const RunInfo& info, const RunRecords& records) {
+Status ResultWriter::finish(const RunInfo& info, const RunRecords& records,
+                            const DerivedProducts& derived) {
   (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (file_ < 0) {
     return about(final_path_, Status(StatusCode::kFailedPrecondition,
                                      "the file is closed (finished or failed)"));
   }
-  LDEM_WRITER_RETURN_IF_ERROR(about(final_path_, check_records(records)));
+  LDEM_RETURN_IF_ERROR(about(final_path_, check_records(records)));
 
   Status status = write_energy(file_, records.energy);
   if (status.ok()) {
@@ -914,7 +641,7 @@ Status ResultWriter::finish(const RunInfo& info, const RunRecords& records) {
     status = write_run(file_, info);
   }
   if (status.ok()) {
-    status = write_derived(file_, records.derived);
+    status = write_derived(file_, derived);
   }
   if (!status.ok()) {
     close_file();
@@ -926,17 +653,15 @@ Status ResultWriter::finish(const RunInfo& info, const RunRecords& records) {
   const herr_t closed = H5Fclose(file_);
   file_ = -1;
   if (closed < 0) {
-    return about(final_path_, h5_error("cannot close " + partial_path_.string()));
+    return about(final_path_, hdf5::write_error("cannot close " + partial_path_.string()));
   }
-  LDEM_WRITER_RETURN_IF_ERROR(about(final_path_, fsync_path(partial_path_)));
-  if (std::rename(partial_path_.c_str(), final_path_.c_str()) != 0) {
-    return about(final_path_, os_error("cannot rename " + partial_path_.string(), errno));
-  }
-  // The file is in place; what is left only makes the rename durable.
-  finished_ = true;
-  return about(final_path_, fsync_path(directory_of(final_path_)));
+  LDEM_RETURN_IF_ERROR(about(final_path_, fsync_path(partial_path_)));
+  Status renamed = rename_durably(partial_path_, final_path_);
+  // Once renamed the file is in place; a failed fsync of the directory only
+  // leaves the rename less durable.
+  std::error_code ec;
+  finished_ = !fs::exists(partial_path_, ec);
+  return about(final_path_, std::move(renamed));
 }
 
 }  // namespace ldem
-
-#undef LDEM_WRITER_RETURN_IF_ERROR

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "analysis/derived_products.hpp"
 #include "common/status.hpp"
 #include "lattice/lattice.hpp"
 #include "model/model.hpp"
@@ -51,7 +52,7 @@ class ResultWriter {
   /// when the file is closed or the index is out of range.
   Result<Snapshot> read_snapshot(std::uint64_t index) const;
 
-  /// Writes /energy, /probes, /lines and /run, closes and fsyncs the file,
+  /// Writes /energy, /probes, /lines, /damage, /run and /derived, closes and fsyncs the file,
   /// renames it to the final path (atomically replacing an existing file) and
   /// fsyncs the directory. kInvalidArgument (records of the wrong shape, probe
   /// or line names that are empty, contain '/' or repeat) writes nothing, and
@@ -60,7 +61,7 @@ class ResultWriter {
   /// is untouched; the one exception is a failed fsync of the directory, which
   /// is reported after the rename. Once finish() succeeded it gives
   /// kFailedPrecondition.
-  Status finish(const RunInfo& info, const RunRecords& records);
+  Status finish(const RunInfo& info, const RunRecords& records, const DerivedProducts& derived);
 
   /// The path the finished file will have.
   const std::filesystem::path& final_path() const { return final_path_; }

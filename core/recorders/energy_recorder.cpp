@@ -2,6 +2,7 @@
 #include "recorders/energy_recorder.hpp"
 
 #include <cmath>
+#include <string>
 
 namespace ldem {
 
@@ -43,28 +44,18 @@ Status EnergyRecorder::after_step(const Simulation& sim, bool last_step) {
 
 void EnergyRecorder::save(CheckpointWriter& out) const {
   out.put_scalar("energy/next_due", clock_.next_due());
-  out.put("energy/time", series_.time);
-  out.put("energy/kinetic", series_.kinetic);
-  out.put("energy/elastic", series_.elastic);
-  out.put("energy/damping", series_.damping);
-  out.put("energy/absorbed", series_.absorbed);
-  out.put("energy/fracture", series_.fracture);
-  out.put("energy/external_work", series_.external_work);
-  out.put("energy/residual", series_.residual);
+  for (const EnergyField& field : kEnergyFields) {
+    out.put(std::string("energy/") + field.name, series_.*field.values);
+  }
   out.put_scalar("energy/max_abs_residual", max_abs_residual_);
   out.put_scalar("energy/max_work", max_work_);
 }
 
 void EnergyRecorder::restore(CheckpointReader& in) {
   clock_.resume_at(in.read_scalar<double>("energy/next_due"));
-  in.read("energy/time", series_.time);
-  in.read("energy/kinetic", series_.kinetic);
-  in.read("energy/elastic", series_.elastic);
-  in.read("energy/damping", series_.damping);
-  in.read("energy/absorbed", series_.absorbed);
-  in.read("energy/fracture", series_.fracture);
-  in.read("energy/external_work", series_.external_work);
-  in.read("energy/residual", series_.residual);
+  for (const EnergyField& field : kEnergyFields) {
+    in.read(std::string("energy/") + field.name, series_.*field.values);
+  }
   max_abs_residual_ = in.read_scalar<double>("energy/max_abs_residual");
   max_work_ = in.read_scalar<double>("energy/max_work");
 }

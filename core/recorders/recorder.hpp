@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "common/status.hpp"
-#include "io/checkpoint.hpp"
+#include "common/checkpoint_file.hpp"
 #include "solver/simulation.hpp"
 
 namespace ldem {

@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
-// What the recorders hold in memory until the result file is written.
+// What the recorders hold in memory until the result file is written: the
+// record types that the writer writes, the reader reads back and the
+// analyses take.
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "analysis/derived_products.hpp"
 #include "lattice/lattice_grid.hpp"
 #include "model/model.hpp"
 
@@ -18,10 +20,31 @@ namespace ldem {
 /// (damping, absorbed, fracture, external work) summed over the steps so far.
 /// residual = external_work - (kinetic + elastic + damping + absorbed + fracture).
 struct EnergySeries {
-  std::vector<double> time, kinetic, elastic, damping, absorbed, external_work, residual;
+  std::vector<double> time;  // s
+  std::vector<double> kinetic, elastic, damping, absorbed;
   std::vector<double> fracture;  // dissipated by bar damage
+  std::vector<double> external_work, residual;
   std::size_t size() const { return time.size(); }
 };
+
+/// One series of EnergySeries and its name (in the result file's /energy and
+/// in checkpoints).
+struct EnergyField {
+  const char* name;
+  std::vector<double> EnergySeries::*values;
+};
+/// Every series, time first: the one list the writer and the energy
+/// recorder's checkpoint walk.
+inline constexpr std::array<EnergyField, 8> kEnergyFields{{
+    {"time", &EnergySeries::time},
+    {"kinetic", &EnergySeries::kinetic},
+    {"elastic", &EnergySeries::elastic},
+    {"damping", &EnergySeries::damping},
+    {"absorbed", &EnergySeries::absorbed},
+    {"fracture", &EnergySeries::fracture},
+    {"external_work", &EnergySeries::external_work},
+    {"residual", &EnergySeries::residual},
+}};
 
 /// One recorded node: which node, and where it really is.
 struct RecordedNode {
@@ -40,12 +63,16 @@ struct ProbeRecord {
 };
 
 /// Histories along a line: `nodes.size()` points, per sample all points;
-/// displacement[s * nodes.size() + p] is point p at sample s.
+/// displacement[s * nodes.size() + p] is point p at sample s. Read back from
+/// a result file (io/result_reader) it has no velocity.
 struct LineRecord {
   std::string name;
   std::vector<RecordedNode> nodes;
   std::vector<double> time;
   std::vector<std::array<double, 3>> displacement, velocity;
+
+  std::size_t point_count() const { return nodes.size(); }
+  std::size_t sample_count() const { return time.size(); }
 };
 
 /// A full-field snapshot at t_n. Grids are x fastest, then y, then z, as
@@ -88,12 +115,12 @@ struct DamageRecord {
   bool empty() const { return family.empty(); }
 };
 
+/// Everything the recorders hand over at the end of a run.
 struct RunRecords {
   EnergySeries energy;
   DamageRecord damage;
   std::vector<ProbeRecord> probes;
   std::vector<LineRecord> lines;
-  DerivedProducts derived;  // computed from the above at the end of the run
 };
 
 }  // namespace ldem

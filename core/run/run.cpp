@@ -61,9 +61,10 @@ Result<RunOutcome> run(const RunRequest& request, Prepared prepared, RunObserver
       model.outputs.snapshot_times, sim.dt(), steps,
       [&writer](const Snapshot& s) { return writer ? writer->write_snapshot(s) : Status{}; });
   Recorder* recorders[] = {&energy, &probes, &snapshots};
+  RunCheckpoints checkpointer(request.checkpoint.path);
   std::uint64_t first_step = 0;
   if (!request.resume_from.empty()) {
-    Status s = resume_run(request.resume_from, sim, recorders, writer.get());
+    Status s = checkpointer.resume(request.resume_from, sim, recorders, writer.get());
     if (!s.ok()) return s;
     first_step = sim.step_index();
     logger->info("run {}: resumed from {} at step {}", model.name, request.resume_from.string(),
@@ -75,8 +76,7 @@ Result<RunOutcome> run(const RunRequest& request, Prepared prepared, RunObserver
   auto save_checkpoint = [&]() -> Status {
     if (checkpointed_step == sim.step_index()) return {};
     const auto begin = Clock::now();
-    Result<std::uint64_t> bytes =
-        save_run_checkpoint(request.checkpoint.path, sim, recorders, writer.get());
+    Result<std::uint64_t> bytes = checkpointer.save(sim, recorders, writer.get());
     if (!bytes.ok()) return bytes.status();
     logger->info("run {}: checkpoint at step {}: {:.1f} MB in {:.3f} s", model.name,
                  sim.step_index(), double(bytes.value()) / 1e6,
@@ -147,10 +147,10 @@ Result<RunOutcome> run(const RunRequest& request, Prepared prepared, RunObserver
   out.records.probes = probes.take_probes();
   out.records.lines = probes.take_lines();
   out.records.damage = record_damage(sim);
-  out.records.derived = derive_products(model, out.records);
+  const DerivedProducts derived = derive_products(model, out.records);
   out.info.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (writer) {
-    Status s = writer->finish(out.info, out.records);
+    Status s = writer->finish(out.info, out.records, derived);
     if (!s.ok()) return s;
     out.result_path = request.output;
     // The sidecar only describes the finished file: its failure is a warning.

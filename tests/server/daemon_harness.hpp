@@ -22,9 +22,9 @@
 #include <thread>
 #include <vector>
 
+#include "common/sha256.hpp"
 #include "io/scenario_file.hpp"
 #include "ldem/v1/service.grpc.pb.h"
-#include "sha256.hpp"
 
 extern char** environ;
 
@@ -274,8 +274,8 @@ inline Fetched fetch(v1::JobService::Stub& stub, const std::string& id, std::uin
 
 inline std::string write_file(const fs::path& path, const std::string& data) {
   std::ofstream(path, std::ios::binary) << data;
-  auto hash = server::sha256_of_file(path);
-  return hash.ok() ? hash.value() : "";
+  auto hash = sha256_of_file(path);
+  return hash.ok() ? to_hex(hash.value()) : "";
 }
 
 /// Runs a shell command, returning its exit code.

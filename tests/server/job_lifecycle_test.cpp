@@ -51,7 +51,7 @@ TEST(JobLifecycle, SubmitWatchFetchGivesTheServersFileByteForByteAndItOpensInH5p
   EXPECT_EQ(done->attempt(), 1);
   EXPECT_TRUE(done->has_start_time() && done->has_end_time());
   const std::string on_server_hash =
-      server::sha256_of_file(daemon.data_dir() / "results" / (job.job_id() + ".h5")).value();
+      to_hex(sha256_of_file(daemon.data_dir() / "results" / (job.job_id() + ".h5")).value());
   EXPECT_EQ(done->result().sha256(), on_server_hash);
 
   const Fetched f = fetch(*stub, job.job_id());

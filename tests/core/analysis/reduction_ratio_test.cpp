@@ -14,19 +14,18 @@ namespace {
 /// A surface line of `points` points at x = 20, 20.5, ..., sampled `samples`
 /// times every `dt`; u_z at point p is a burst of amplitude amplitude(x).
 template <typename Amplitude>
-LineHistory make_line(std::size_t points, std::size_t samples, double dt, Amplitude amplitude) {
-  LineHistory line;
+LineRecord make_line(std::size_t points, std::size_t samples, double dt, Amplitude amplitude) {
+  LineRecord line;
   line.name = "surface";
   for (std::size_t p = 0; p < points; ++p) {
     const Vec3 at{20.0 + 0.5 * static_cast<double>(p), 0.0, 23.75};
-    line.positions.push_back(at);
-    line.requested_points.push_back(at);
+    line.nodes.push_back({NodeRef{}, at, at});
   }
   for (std::size_t s = 0; s < samples; ++s) {
     const double t = dt * static_cast<double>(s);
     line.time.push_back(t);
     for (std::size_t p = 0; p < points; ++p) {
-      const double a = amplitude(line.positions[p].x);
+      const double a = amplitude(line.nodes[p].position.x);
       // A burst whose extremes are +-a, of either sign, arriving later further out.
       const double phase = 2 * M_PI * 50 * (t - 0.001 * static_cast<double>(p));
       line.displacement.push_back({0.1 * a, 0.0, a * std::sin(phase)});
@@ -35,12 +34,12 @@ LineHistory make_line(std::size_t points, std::size_t samples, double dt, Amplit
   return line;
 }
 
-LineHistory ground(std::size_t points = 21, std::size_t samples = 400, double dt = 1e-4) {
+LineRecord ground(std::size_t points = 21, std::size_t samples = 400, double dt = 1e-4) {
   return make_line(points, samples, dt, [](double x) { return 1e-3 / (1 + 0.1 * (x - 20)); });
 }
 
 TEST(PeakAbsUz, IsTheLargestMagnitudeOfTheZComponentPerPoint) {
-  LineHistory line = ground(3, 0, 1e-4);
+  LineRecord line = ground(3, 0, 1e-4);
   line.time = {0, 1, 2};
   line.displacement = {{9, 0, 1},  {0, 0, -2}, {0, 0, 0},   // sample 0
                        {0, 0, -3}, {0, 0, 1},  {0, 0, 0},   // sample 1
@@ -51,7 +50,7 @@ TEST(PeakAbsUz, IsTheLargestMagnitudeOfTheZComponentPerPoint) {
 }
 
 TEST(PeakAbsUz, RejectsADisplacementOfTheWrongSize) {
-  LineHistory line = ground(3, 4);
+  LineRecord line = ground(3, 4);
   line.displacement.pop_back();
   const Result<std::vector<double>> peak = peak_abs_uz(line);
   ASSERT_FALSE(peak.ok());
@@ -61,7 +60,7 @@ TEST(PeakAbsUz, RejectsADisplacementOfTheWrongSize) {
 }
 
 TEST(ReductionRatio, IdenticalRunsGiveExactlyOne) {
-  const LineHistory line = ground();
+  const LineRecord line = ground();
   const Result<ReductionTable> table = reduction_ratio(line, line, 25.0, 5.05, 5.0);
   ASSERT_TRUE(table.ok()) << table.status().to_string();
   ASSERT_EQ(table->rows.size(), line.point_count());
@@ -74,8 +73,8 @@ TEST(ReductionRatio, IdenticalRunsGiveExactlyOne) {
 }
 
 TEST(ReductionRatio, HalfTheAmplitudeBehindTheBarrierGivesOneHalfThere) {
-  const LineHistory baseline = ground();
-  const LineHistory barrier = make_line(21, 400, 1e-4, [](double x) {
+  const LineRecord baseline = ground();
+  const LineRecord barrier = make_line(21, 400, 1e-4, [](double x) {
     const double a = 1e-3 / (1 + 0.1 * (x - 20));
     return x > 25.0 ? 0.5 * a : a;
   });
@@ -90,8 +89,8 @@ TEST(ReductionRatio, HalfTheAmplitudeBehindTheBarrierGivesOneHalfThere) {
 }
 
 TEST(ReductionRatio, DifferentSampleTimesAreAllowedAndEqualDurationsGiveNoWarning) {
-  const LineHistory baseline = ground(21, 401, 1e-4);
-  const LineHistory barrier = ground(21, 801, 5e-5);
+  const LineRecord baseline = ground(21, 401, 1e-4);
+  const LineRecord barrier = ground(21, 801, 5e-5);
   const Result<ReductionTable> table = reduction_ratio(baseline, barrier, 25.0, 5.05, 5.0);
   ASSERT_TRUE(table.ok()) << table.status().to_string();
   for (const ReductionRow& row : table->rows) {
@@ -109,7 +108,7 @@ TEST(ReductionRatio, DifferentDurationsGiveAWarning) {
 }
 
 TEST(ReductionRatio, ZeroBaselinePeakLeavesTheRatioUndefined) {
-  LineHistory baseline = ground(5, 10);
+  LineRecord baseline = ground(5, 10);
   for (std::size_t s = 0; s < baseline.sample_count(); ++s) {
     baseline.displacement[s * 5 + 2][2] = 0;
   }
@@ -125,8 +124,8 @@ TEST(ReductionRatio, ZeroBaselinePeakLeavesTheRatioUndefined) {
 TEST(ReductionRatio, NormalisedProfilePeaksAtOneInsideTheWindow) {
   // The barrier's peak grows with x, so the largest value lies outside the
   // window and the normalisation must use only the points inside it.
-  const LineHistory baseline = ground();
-  const LineHistory barrier = make_line(21, 400, 1e-4, [](double x) { return 1e-4 * x; });
+  const LineRecord baseline = ground();
+  const LineRecord barrier = make_line(21, 400, 1e-4, [](double x) { return 1e-4 * x; });
   const double window = 2.0;
   const Result<ReductionTable> table = reduction_ratio(baseline, barrier, 25.0, 5.05, window);
   ASSERT_TRUE(table.ok()) << table.status().to_string();
@@ -168,9 +167,9 @@ TEST(ReductionRatio, DifferentPointCountsAreRejectedNamingTheCounts) {
 }
 
 TEST(ReductionRatio, DifferentPositionsAreRejectedNamingTheFirstPointAndBothPositions) {
-  LineHistory barrier = ground();
-  barrier.positions[7].y += 1e-6;
-  barrier.positions[9].y += 1e-6;
+  LineRecord barrier = ground();
+  barrier.nodes[7].position.y += 1e-6;
+  barrier.nodes[9].position.y += 1e-6;
   const Result<ReductionTable> table = reduction_ratio(ground(), barrier, 25.0, 5.05, 5.0);
   ASSERT_FALSE(table.ok());
   EXPECT_EQ(table.status().code(), StatusCode::kInvalidArgument);
@@ -181,15 +180,14 @@ TEST(ReductionRatio, DifferentPositionsAreRejectedNamingTheFirstPointAndBothPosi
 }
 
 TEST(ReductionRatio, PositionsWithinTheToleranceMatch) {
-  LineHistory barrier = ground();
-  barrier.positions[7].x += 1e-10;
+  LineRecord barrier = ground();
+  barrier.nodes[7].position.x += 1e-10;
   EXPECT_TRUE(reduction_ratio(ground(), barrier, 25.0, 5.05, 5.0).ok());
 }
 
 TEST(ReductionRatio, LinesOfDifferentDirectionsAreRejected) {
-  LineHistory barrier = ground();
-  std::reverse(barrier.requested_points.begin(), barrier.requested_points.end());
-  std::reverse(barrier.positions.begin(), barrier.positions.end());
+  LineRecord barrier = ground();
+  std::reverse(barrier.nodes.begin(), barrier.nodes.end());
   const Result<ReductionTable> table = reduction_ratio(ground(), barrier, 25.0, 5.05, 5.0);
   ASSERT_FALSE(table.ok());
   EXPECT_EQ(table.status().code(), StatusCode::kInvalidArgument);
@@ -198,14 +196,14 @@ TEST(ReductionRatio, LinesOfDifferentDirectionsAreRejected) {
 }
 
 TEST(ReductionRatio, BadArgumentsAreRejected) {
-  const LineHistory line = ground();
+  const LineRecord line = ground();
   EXPECT_EQ(reduction_ratio(line, line, 25.0, 0.0, 5.0).status().code(),
             StatusCode::kInvalidArgument);
   EXPECT_EQ(reduction_ratio(line, line, 25.0, 5.05, -1.0).status().code(),
             StatusCode::kInvalidArgument);
   EXPECT_EQ(reduction_ratio(line, line, NAN, 5.05, 5.0).status().code(),
             StatusCode::kInvalidArgument);
-  const LineHistory empty = ground(21, 0);
+  const LineRecord empty = ground(21, 0);
   EXPECT_EQ(reduction_ratio(empty, line, 25.0, 5.05, 5.0).status().code(),
             StatusCode::kInvalidArgument);
 }

@@ -2,9 +2,11 @@
 // Checkpoints: a run interrupted and resumed writes a result file whose every
 // dataset is bitwise equal to an uninterrupted run's; damaged, foreign or
 // missing checkpoints are clear errors; the write is atomic.
-#include "io/checkpoint.hpp"
+#include "common/checkpoint_file.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -22,6 +24,7 @@
 #include "model/validate.hpp"
 #include "run/run.hpp"
 #include "solver/prepare.hpp"
+#include "run/run_checkpoint.hpp"
 #include "support/hdf5_compare.hpp"
 
 namespace ldem {
@@ -367,6 +370,52 @@ TEST_F(CheckpointRun, PeriodicCheckpointsDoNotChangeTheResult) {
   expect_identical(dir_ / "whole.h5", dir_ / "checkpointed.h5");
 }
 
+TEST_F(CheckpointRun, EachSnapshotIsArchivedOnceBesideTheCheckpoint) {
+  const fs::path checkpoint = dir_ / "run.ckpt";
+  const fs::path first = snapshot_archive_of(checkpoint) / "0.ckpt";
+  // Holds the first snapshot's file open from the first checkpoint on, so a
+  // rewritten file could not reuse its inode.
+  struct Watch : RunObserver {
+    void on_checkpoint(std::uint64_t, double, const fs::path&) override {
+      struct stat now {};
+      if (::stat(first.c_str(), &now) != 0) return;
+      if (held < 0) {
+        held = ::open(first.c_str(), O_RDONLY | O_CLOEXEC);
+        inode = now.st_ino;
+      }
+      same_file += now.st_ino == inode ? 1 : 0;
+      ++seen;
+    }
+    fs::path first;
+    int held = -1;
+    ino_t inode = 0;
+    std::size_t seen = 0, same_file = 0;
+  } watch;
+  watch.first = first;
+  RunRequest r = request_for(model_, dir_ / "checkpointed.h5");
+  r.checkpoint = {checkpoint, 1e-12};  // after every step
+  ASSERT_TRUE(run(r, watch).ok());
+  if (watch.held >= 0) ::close(watch.held);
+  // The snapshot of t = 0 is there from the first checkpoint (after step 1) on.
+  EXPECT_EQ(watch.seen, model_.report.steps - 1);
+  EXPECT_EQ(watch.same_file, watch.seen);
+
+  // Snapshots at t = 0, 0.03 and 0.06 precede the last checkpoint; t = 0.15 follows it.
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(snapshot_archive_of(checkpoint))) {
+    files += entry.path().extension() == ".ckpt" ? 1 : 0;
+  }
+  EXPECT_EQ(files, 3u);
+  auto opened = CheckpointReader::open(checkpoint);
+  ASSERT_TRUE(opened.ok()) << opened.status().to_string();
+  EXPECT_EQ(opened->read_scalar<std::uint64_t>("snapshots/count"), 3u);
+  EXPECT_FALSE(opened->has("snapshots/0/time"));  // named by hash, not copied in
+
+  remove_run_checkpoint(checkpoint);
+  EXPECT_FALSE(fs::exists(checkpoint));
+  EXPECT_FALSE(fs::exists(snapshot_archive_of(checkpoint)));
+}
+
 TEST_F(CheckpointRun, NoCheckpointWithoutPathOrInterval) {
   for (const CheckpointOptions& options :
        {CheckpointOptions{dir_ / "a.ckpt", 0}, CheckpointOptions{{}, 1e-12}}) {
@@ -441,6 +490,22 @@ TEST_F(BadCheckpoint, CorruptPayloadIsDataLoss) {
   EXPECT_NE(s.message().find("SHA-256"), std::string::npos) << s.message();
 }
 
+TEST_F(BadCheckpoint, MissingOrSwappedArchivedSnapshotIsDataLoss) {
+  const fs::path archive = snapshot_archive_of(good_);
+  ASSERT_TRUE(fs::exists(archive / "1.ckpt"));  // t = 0 and 0.03 precede step 50
+  fs::copy_file(archive / "0.ckpt", archive / "1.ckpt", fs::copy_options::overwrite_existing);
+  Status s = resume(good_);
+  EXPECT_EQ(s.code(), StatusCode::kDataLoss);
+  EXPECT_EQ(s.reason(), "CHECKPOINT_CORRUPT");
+  EXPECT_NE(s.message().find("1.ckpt has SHA-256"), std::string::npos) << s.message();
+
+  fs::remove(archive / "0.ckpt");
+  s = resume(good_);
+  EXPECT_EQ(s.code(), StatusCode::kDataLoss);
+  EXPECT_EQ(s.reason(), "CHECKPOINT_CORRUPT");
+  EXPECT_NE(s.message().find("0.ckpt cannot be used"), std::string::npos) << s.message();
+}
+
 TEST_F(BadCheckpoint, OtherFileIsDataLoss) {
   const fs::path other = dir_ / "other.ckpt";
   std::ofstream(other) << std::string(200, 'x');
@@ -460,7 +525,7 @@ TEST_F(BadCheckpoint, OtherFormatVersionIsFailedPrecondition) {
   const Status s = resume(future);
   EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
   EXPECT_EQ(s.reason(), "CHECKPOINT_VERSION");
-  EXPECT_NE(s.message().find("format version 2; this build reads version 1"), std::string::npos)
+  EXPECT_NE(s.message().find("format version 3; this build reads version 2"), std::string::npos)
       << s.message();
 }
 

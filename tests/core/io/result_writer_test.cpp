@@ -293,7 +293,7 @@ TEST_F(ResultWriterTest, WrittenValuesReadBackEqualWithTheirShapesAndUnits) {
   EXPECT_EQ(writer.value()->snapshot_count(), 2u);
   const RunRecords records = make_records(lattice_);
   const RunInfo info = make_info();
-  const Status finished = writer.value()->finish(info, records);
+  const Status finished = writer.value()->finish(info, records, {});
   ASSERT_TRUE(finished.ok()) << finished.to_string();
   writer.value().reset();
   ASSERT_TRUE(fs::exists(path));
@@ -448,7 +448,7 @@ TEST_F(ResultWriterTest, FileExistsOnlyUnderItsPartialNameUntilFinish) {
   ASSERT_TRUE(writer.value()->write_snapshot(make_snapshot(lattice_, 0)).ok());
   EXPECT_FALSE(fs::exists(path));
   EXPECT_TRUE(fs::exists(partial));
-  ASSERT_TRUE(writer.value()->finish(make_info(), make_records(lattice_)).ok());
+  ASSERT_TRUE(writer.value()->finish(make_info(), make_records(lattice_), {}).ok());
   EXPECT_TRUE(fs::exists(path));
   EXPECT_FALSE(fs::exists(partial));
   writer.value().reset();
@@ -518,7 +518,7 @@ TEST_F(ResultWriterTest, EmptyRecordsAndNoSnapshotsGiveZeroLengthDatasets) {
                         lattice_.position({NodeKind::Centre, 1, 0, 0}),
                         {1.75, 2.25, 3.25}});
   records.lines.push_back(line);
-  const Status finished = writer.value()->finish(make_info(), records);
+  const Status finished = writer.value()->finish(make_info(), records, {});
   ASSERT_TRUE(finished.ok()) << finished.to_string();
 
   Id file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
@@ -540,7 +540,7 @@ TEST_F(ResultWriterTest, FinishReplacesAnExistingFile) {
   std::ofstream(path) << "stale";
   auto writer = ResultWriter::create(path, model_, lattice_);
   ASSERT_TRUE(writer.ok()) << writer.status().to_string();
-  ASSERT_TRUE(writer.value()->finish(make_info(), make_records(lattice_)).ok());
+  ASSERT_TRUE(writer.value()->finish(make_info(), make_records(lattice_), {}).ok());
   EXPECT_GT(H5Fis_hdf5(path.c_str()), 0);
 }
 
@@ -555,7 +555,7 @@ TEST_F(ResultWriterTest, SnapshotOfTheWrongSizeIsRejectedAndNothingIsAppended) {
   EXPECT_NE(status.message().find("centre_velocity"), std::string::npos) << status.message();
   EXPECT_EQ(writer.value()->snapshot_count(), 0u);
   ASSERT_TRUE(writer.value()->write_snapshot(make_snapshot(lattice_, 1)).ok());
-  ASSERT_TRUE(writer.value()->finish(make_info(), RunRecords{}).ok());
+  ASSERT_TRUE(writer.value()->finish(make_info(), RunRecords{}, {}).ok());
   Id file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   EXPECT_EQ(dims_of(file, "/snapshots/time"), std::vector<hsize_t>{1});
 }
@@ -566,15 +566,15 @@ TEST_F(ResultWriterTest, RecordsOfInconsistentShapeOrDuplicateNamesAreRejected) 
   ASSERT_TRUE(writer.ok()) << writer.status().to_string();
   RunRecords records = make_records(lattice_);
   records.probes.push_back(records.probes[0]);
-  EXPECT_EQ(writer.value()->finish(make_info(), records).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(writer.value()->finish(make_info(), records, {}).code(), StatusCode::kInvalidArgument);
   records = make_records(lattice_);
   records.lines[0].velocity.pop_back();
-  EXPECT_EQ(writer.value()->finish(make_info(), records).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(writer.value()->finish(make_info(), records, {}).code(), StatusCode::kInvalidArgument);
   EXPECT_FALSE(fs::exists(path));
   // The writer is still usable after a rejected call.
-  ASSERT_TRUE(writer.value()->finish(make_info(), make_records(lattice_)).ok());
+  ASSERT_TRUE(writer.value()->finish(make_info(), make_records(lattice_), {}).ok());
   EXPECT_TRUE(fs::exists(path));
-  EXPECT_EQ(writer.value()->finish(make_info(), make_records(lattice_)).code(),
+  EXPECT_EQ(writer.value()->finish(make_info(), make_records(lattice_), {}).code(),
             StatusCode::kFailedPrecondition);
 }
 

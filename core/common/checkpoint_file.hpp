@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-// Checkpoint files (docs/checkpoints.md): a 64-byte header (magic, format
-// version, body length, SHA-256 of the body) and a body of named, typed
-// arrays. Written atomically; read back only after the checksum matched.
+// The checkpoint container (docs/checkpoints.md): a 64-byte header (magic,
+// format version, body length, SHA-256 of the body) and a body of named,
+// typed arrays. Written atomically; read back only after the checksum
+// matched. It knows nothing of what it holds: the solver state's
+// serialisation is solver/state_io, a run's checkpoint run/run_checkpoint.
 #pragma once
 
 #include <array>
@@ -17,17 +19,13 @@
 
 #include "common/sha256.hpp"
 #include "common/status.hpp"
-#include "model/model.hpp"
-#include "recorders/records.hpp"
 
 namespace ldem {
-
-class Simulation;
 
 static_assert(std::endian::native == std::endian::little,
               "checkpoints store arrays in the host's byte order, which must be little-endian");
 
-inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
+inline constexpr std::uint32_t kCheckpointFormatVersion = 2;
 
 /// The element type of a stored array (its code is on disk: never renumber).
 enum class CheckpointType : std::uint8_t {
@@ -115,6 +113,9 @@ class CheckpointWriter {
   /// of the directory). Returns the first error of any put, or of finishing.
   Status finish();
 
+  /// The SHA-256 of the body, once finish() succeeded (what a reader's
+  /// body_sha256() gives for the file).
+  const Sha256Digest& body_sha256() const { return body_digest_; }
   /// Bytes written so far, header included.
   std::uint64_t bytes_written() const { return kHeaderBytes + body_bytes_; }
   const std::filesystem::path& path() const { return path_; }
@@ -135,6 +136,7 @@ class CheckpointWriter {
   std::vector<std::uint8_t> buffer_;  // small writes gathered into larger ones
   std::uint64_t body_bytes_ = 0;
   Sha256 body_hash_;
+  Sha256Digest body_digest_{};
   Status error_;
   bool finished_ = false;
 };
@@ -185,6 +187,10 @@ class CheckpointReader {
   /// Records a failure found by the caller (e.g. a value out of range),
   /// unless an earlier one is already kept.
   void fail(Status status);
+  /// kDataLoss (reason CHECKPOINT_CORRUPT) naming this file and `what`.
+  Status corrupt(const std::string& what) const;
+  /// The SHA-256 of the body, verified by open().
+  const Sha256Digest& body_sha256() const { return body_digest_; }
   /// The first failed read, or ok.
   const Status& status() const { return error_; }
   const std::filesystem::path& path() const { return path_; }
@@ -206,37 +212,8 @@ class CheckpointReader {
   std::filesystem::path path_;
   int fd_ = -1;
   std::map<std::string, Entry, std::less<>> index_;
+  Sha256Digest body_digest_{};
   Status error_;
 };
-
-/// What a checkpoint belongs to. A run resumes only from a checkpoint whose
-/// identity equals its own, field for field.
-struct CheckpointIdentity {
-  std::string scenario_name;
-  std::string scenario_sha256;  // hex SHA-256 of Model::scenario_text (canonical text format)
-  std::array<std::uint32_t, 3> cells{};
-  std::uint64_t corner_slots = 0, centre_slots = 0;
-  double dt = 0;  // s
-  std::uint64_t steps = 0;
-  std::string software_version;
-
-  static CheckpointIdentity of(const Model& model);
-};
-
-void write_identity(CheckpointWriter& out, const CheckpointIdentity& identity);
-/// kFailedPrecondition (reason CHECKPOINT_MISMATCH) naming the first field of
-/// the stored identity that differs from `expected`, with both values.
-Status check_identity(CheckpointReader& in, const CheckpointIdentity& expected);
-
-/// The solver's dynamic state and energy ledger: the one place a Simulation is
-/// serialised. Every array of State is stored under its own name; a new array
-/// is one put() here and one read() in read_state().
-void write_state(CheckpointWriter& out, const Simulation& sim);
-/// Restores what write_state() stored into `sim` (made from the same model).
-void read_state(CheckpointReader& in, Simulation& sim);
-
-/// Snapshots already taken (the resumed run writes them to its result file again).
-void write_snapshot(CheckpointWriter& out, std::size_t index, const Snapshot& snapshot);
-Snapshot read_snapshot(CheckpointReader& in, std::size_t index);
 
 }  // namespace ldem

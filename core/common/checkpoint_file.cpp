@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// The checkpoint file format (docs/checkpoints.md) and the one place the
-// solver state is serialised (write_state / read_state).
-#include "io/checkpoint.hpp"
+// The checkpoint container (docs/checkpoints.md).
+#include "common/checkpoint_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -14,7 +13,7 @@
 #include <system_error>
 #include <utility>
 
-#include "solver/simulation.hpp"
+#include "common/atomic_file.hpp"
 
 namespace ldem {
 namespace {
@@ -81,10 +80,6 @@ const char* type_name(CheckpointType type) {
 
 std::string os_reason(int error) { return std::generic_category().message(error); }
 
-fs::path directory_of(const fs::path& path) {
-  return path.has_parent_path() ? path.parent_path() : fs::path(".");
-}
-
 /// Reads exactly `bytes` at `offset`; false on an I/O error or end of file.
 bool read_at(int fd, void* into, std::size_t bytes, std::uint64_t offset, int& error) {
   auto* out = static_cast<std::uint8_t*>(into);
@@ -102,7 +97,15 @@ bool read_at(int fd, void* into, std::size_t bytes, std::uint64_t offset, int& e
   return true;
 }
 
-Status corrupt(const fs::path& path, const std::string& what) {
+/// 'name', in single quotes.
+std::string quoted(std::string_view name) {
+  std::string text(1, '\'');
+  text.append(name);
+  text.push_back('\'');
+  return text;
+}
+
+Status corrupt_status(const fs::path& path, const std::string& what) {
   return Status(StatusCode::kDataLoss, "checkpoint " + path.string() + ": " + what, kCorrupt);
 }
 
@@ -139,6 +142,7 @@ CheckpointWriter::CheckpointWriter(CheckpointWriter&& other) noexcept
       buffer_(std::move(other.buffer_)),
       body_bytes_(other.body_bytes_),
       body_hash_(std::move(other.body_hash_)),
+      body_digest_(other.body_digest_),
       error_(std::move(other.error_)),
       finished_(std::exchange(other.finished_, true)) {}
 
@@ -241,8 +245,8 @@ Status CheckpointWriter::finish() {
     header.version = kCheckpointFormatVersion;
     header.header_bytes = kHeaderBytes;
     header.body_bytes = body_bytes_;
-    const Sha256Digest digest = body_hash_.finish();
-    std::memcpy(header.body_sha256, digest.data(), digest.size());
+    body_digest_ = body_hash_.finish();
+    std::memcpy(header.body_sha256, body_digest_.data(), body_digest_.size());
     if (::pwrite(fd_, &header, sizeof header, 0) != ssize_t(sizeof header)) {
       fail("cannot write the header of " + partial_.string(), errno);
     }
@@ -253,22 +257,15 @@ Status CheckpointWriter::finish() {
     fd_ = -1;
     if (rc != 0) fail("cannot close " + partial_.string(), errno);
   }
-  if (error_.ok() && ::rename(partial_.c_str(), path_.c_str()) != 0) {
-    fail("cannot rename " + partial_.string() + " to " + path_.filename().string(), errno);
+  if (error_.ok()) {
+    Status renamed = rename_durably(partial_, path_);
+    if (!renamed.ok()) {
+      error_ = Status(StatusCode::kUnavailable,
+                      "checkpoint " + path_.string() + ": " + renamed.message());
+    }
   }
-  if (!error_.ok()) {
-    discard();
-    finished_ = true;
-    return error_;
-  }
+  if (!error_.ok()) discard();
   finished_ = true;
-  // The rename is durable only once the directory is.
-  const fs::path directory = directory_of(path_);
-  const int dir_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir_fd < 0 || ::fsync(dir_fd) != 0) {
-    fail("cannot fsync directory " + directory.string(), errno);
-  }
-  if (dir_fd >= 0) ::close(dir_fd);
   return error_;
 }
 
@@ -297,15 +294,16 @@ Result<CheckpointReader> CheckpointReader::open(const fs::path& path) {
   Header header{};
   int error = 0;
   if (file_bytes < sizeof header) {
-    return corrupt(path, "truncated: " + std::to_string(file_bytes) + " bytes, less than the " +
-                             std::to_string(sizeof header) + "-byte header");
+    return corrupt_status(path, "truncated: " + std::to_string(file_bytes) +
+                                    " bytes, less than the " + std::to_string(sizeof header) +
+                                    "-byte header");
   }
   if (!read_at(fd, &header, sizeof header, 0, error)) {
     return Status(StatusCode::kUnavailable,
                   "checkpoint " + path.string() + " cannot be read: " + os_reason(error));
   }
   if (std::memcmp(header.magic, kMagic, sizeof kMagic) != 0) {
-    return corrupt(path, "not an ldem checkpoint (no LDEMCKPT magic)");
+    return corrupt_status(path, "not an ldem checkpoint (no LDEMCKPT magic)");
   }
   if (header.version != kCheckpointFormatVersion) {
     return Status(StatusCode::kFailedPrecondition,
@@ -315,14 +313,14 @@ Result<CheckpointReader> CheckpointReader::open(const fs::path& path) {
                   "CHECKPOINT_VERSION");
   }
   if (header.header_bytes != sizeof header) {
-    return corrupt(path, "header size " + std::to_string(header.header_bytes) + ", expected " +
-                             std::to_string(sizeof header));
+    return corrupt_status(path, "header size " + std::to_string(header.header_bytes) +
+                                    ", expected " + std::to_string(sizeof header));
   }
   const std::uint64_t expected_bytes = sizeof header + header.body_bytes;
   if (file_bytes != expected_bytes) {
-    return corrupt(path, (file_bytes < expected_bytes ? "truncated: " : "trailing bytes: ") +
-                             std::to_string(file_bytes) + " bytes, the header says " +
-                             std::to_string(expected_bytes));
+    return corrupt_status(path, (file_bytes < expected_bytes ? "truncated: " : "trailing bytes: ") +
+                                    std::to_string(file_bytes) + " bytes, the header says " +
+                                    std::to_string(expected_bytes));
   }
 
   // The checksum first: nothing of a damaged body is interpreted.
@@ -340,10 +338,11 @@ Result<CheckpointReader> CheckpointReader::open(const fs::path& path) {
       done += n;
     }
     const Sha256Digest digest = hash.finish();
+    reader.body_digest_ = digest;
     if (std::memcmp(digest.data(), header.body_sha256, digest.size()) != 0) {
       Sha256Digest stored;
       std::memcpy(stored.data(), header.body_sha256, stored.size());
-      return corrupt(
+      return corrupt_status(
           path, "the body's SHA-256 is " + to_hex(digest) + ", the header says " + to_hex(stored));
     }
   }
@@ -365,19 +364,19 @@ Result<CheckpointReader> CheckpointReader::open(const fs::path& path) {
     ok = ok && read_at(fd, name.data(), name_length, at, error) &&
          read_at(fd, &type_code, sizeof type_code, at + name_length, error) &&
          read_at(fd, &count, sizeof count, at + name_length + sizeof type_code, error);
-    if (!ok) return corrupt(path, "a record header runs past the end of the file");
+    if (!ok) return corrupt_status(path, "a record header runs past the end of the file");
     at += name_length + sizeof type_code + sizeof count;
     const auto type = static_cast<CheckpointType>(type_code);
     const std::size_t size = element_bytes(type);
     if (size == 0) {
-      return corrupt(path,
-                     "record '" + name + "' has unknown type code " + std::to_string(type_code));
+      return corrupt_status(
+          path, "record '" + name + "' has unknown type code " + std::to_string(type_code));
     }
     if (count > (expected_bytes - at) / size) {
-      return corrupt(path, "record '" + name + "' runs past the end of the file");
+      return corrupt_status(path, "record '" + name + "' runs past the end of the file");
     }
     if (!reader.index_.emplace(name, Entry{type, count, at}).second) {
-      return corrupt(path, "record '" + name + "' appears twice");
+      return corrupt_status(path, "record '" + name + "' appears twice");
     }
     at += count * size;
   }
@@ -390,6 +389,7 @@ CheckpointReader::CheckpointReader(CheckpointReader&& other) noexcept
     : path_(std::move(other.path_)),
       fd_(std::exchange(other.fd_, -1)),
       index_(std::move(other.index_)),
+      body_digest_(other.body_digest_),
       error_(std::move(other.error_)) {}
 
 CheckpointReader::~CheckpointReader() {
@@ -400,16 +400,20 @@ void CheckpointReader::fail(Status status) {
   if (error_.ok()) error_ = std::move(status);
 }
 
+Status CheckpointReader::corrupt(const std::string& what) const {
+  return corrupt_status(path_, what);
+}
+
 const CheckpointReader::Entry* CheckpointReader::find(std::string_view name, CheckpointType type) {
   if (!error_.ok()) return nullptr;
   const auto it = index_.find(name);
   if (it == index_.end()) {
-    fail(corrupt(path_, "has no '" + std::string(name) + "'"));
+    fail(corrupt("has no " + quoted(name)));
     return nullptr;
   }
   if (it->second.type != type) {
-    fail(corrupt(path_, "'" + std::string(name) + "' holds " + type_name(it->second.type) +
-                            ", expected " + type_name(type)));
+    fail(corrupt(quoted(name) + " holds " + type_name(it->second.type) + ", expected " +
+                 type_name(type)));
     return nullptr;
   }
   return &it->second;
@@ -420,8 +424,8 @@ std::size_t CheckpointReader::stored_count(std::string_view name, CheckpointType
   const Entry* entry = find(name, type);
   if (entry == nullptr) return 0;
   if (entry->count % row != 0) {
-    fail(corrupt(path_, "'" + std::string(name) + "' has " + std::to_string(entry->count) +
-                            " values, not a multiple of " + std::to_string(row)));
+    fail(corrupt(quoted(name) + " has " + std::to_string(entry->count) +
+                 " values, not a multiple of " + std::to_string(row)));
     return 0;
   }
   return std::size_t(entry->count);
@@ -432,8 +436,8 @@ void CheckpointReader::read_raw(std::string_view name, CheckpointType type, std:
   const Entry* entry = find(name, type);
   if (entry == nullptr) return;
   if (entry->count != count) {
-    fail(corrupt(path_, "'" + std::string(name) + "' has " + std::to_string(entry->count) +
-                            " values, expected " + std::to_string(count)));
+    fail(corrupt(quoted(name) + " has " + std::to_string(entry->count) + " values, expected " +
+                 std::to_string(count)));
     return;
   }
   int error = 0;
@@ -447,202 +451,6 @@ std::string CheckpointReader::read_string(std::string_view name) {
   std::vector<std::uint8_t> bytes;
   read(name, bytes);
   return std::string(bytes.begin(), bytes.end());
-}
-
-// --- Identity -----------------------------------------------------------------
-
-CheckpointIdentity CheckpointIdentity::of(const Model& model) {
-  CheckpointIdentity id;
-  id.scenario_name = model.name;
-  id.scenario_sha256 = to_hex(sha256(model.scenario_text));
-  id.cells = {model.domain.nx, model.domain.ny, model.domain.nz};
-  const LatticeGrid grid(model.domain.nx, model.domain.ny, model.domain.nz);
-  id.corner_slots = grid.corner_slots();
-  id.centre_slots = grid.centre_slots();
-  id.dt = model.report.dt;
-  id.steps = model.report.steps;
-  id.software_version = LDEM_VERSION;
-  return id;
-}
-
-void write_identity(CheckpointWriter& out, const CheckpointIdentity& id) {
-  out.put_string("identity/scenario_name", id.scenario_name);
-  out.put_string("identity/scenario_sha256", id.scenario_sha256);
-  out.put("identity/cells", std::span<const std::uint32_t>(id.cells));
-  out.put_scalar("identity/corner_slots", id.corner_slots);
-  out.put_scalar("identity/centre_slots", id.centre_slots);
-  out.put_scalar("identity/dt", id.dt);
-  out.put_scalar("identity/steps", id.steps);
-  out.put_string("identity/software_version", id.software_version);
-}
-
-Status check_identity(CheckpointReader& in, const CheckpointIdentity& expected) {
-  CheckpointIdentity stored;
-  stored.scenario_name = in.read_string("identity/scenario_name");
-  stored.scenario_sha256 = in.read_string("identity/scenario_sha256");
-  in.read("identity/cells", std::span<std::uint32_t>(stored.cells));
-  stored.corner_slots = in.read_scalar<std::uint64_t>("identity/corner_slots");
-  stored.centre_slots = in.read_scalar<std::uint64_t>("identity/centre_slots");
-  stored.dt = in.read_scalar<double>("identity/dt");
-  stored.steps = in.read_scalar<std::uint64_t>("identity/steps");
-  stored.software_version = in.read_string("identity/software_version");
-  if (!in.status().ok()) return in.status();
-
-  auto mismatch = [&](const std::string& what, const std::string& theirs, const std::string& ours) {
-    return Status(StatusCode::kFailedPrecondition,
-                  "checkpoint " + in.path().string() + " is of another run: " + what + " is " +
-                      theirs + " in the checkpoint and " + ours + " in this run",
-                  "CHECKPOINT_MISMATCH");
-  };
-  auto cells = [](const std::array<std::uint32_t, 3>& c) {
-    return std::to_string(c[0]) + " x " + std::to_string(c[1]) + " x " + std::to_string(c[2]);
-  };
-  auto number = [](double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.17g", value);
-    return std::string(text);
-  };
-  if (stored.scenario_name != expected.scenario_name) {
-    return mismatch("the scenario name", "'" + stored.scenario_name + "'",
-                    "'" + expected.scenario_name + "'");
-  }
-  if (stored.cells != expected.cells) {
-    return mismatch("the lattice", cells(stored.cells) + " cells",
-                    cells(expected.cells) + " cells");
-  }
-  if (stored.corner_slots != expected.corner_slots ||
-      stored.centre_slots != expected.centre_slots) {
-    return mismatch(
-        "the slot count (corners, centres)",
-        std::to_string(stored.corner_slots) + ", " + std::to_string(stored.centre_slots),
-        std::to_string(expected.corner_slots) + ", " + std::to_string(expected.centre_slots));
-  }
-  if (stored.scenario_sha256 != expected.scenario_sha256) {
-    return mismatch("the scenario text's SHA-256 (the scenario was changed)",
-                    stored.scenario_sha256, expected.scenario_sha256);
-  }
-  if (stored.dt != expected.dt) {
-    return mismatch("the time step dt (s)", number(stored.dt), number(expected.dt));
-  }
-  if (stored.steps != expected.steps) {
-    return mismatch("the step count", std::to_string(stored.steps), std::to_string(expected.steps));
-  }
-  if (stored.software_version != expected.software_version) {
-    return mismatch("the ldem version", stored.software_version, expected.software_version);
-  }
-  return {};
-}
-
-// --- Solver state ---------------------------------------------------------------
-
-// u_next is not stored: between steps it is scratch that compute_step()
-// rewrites at every node before anything reads it, and its ghost slots, like
-// u's, are zero. Arrays are stored whole, ghost slots included.
-void write_state(CheckpointWriter& out, const Simulation& sim) {
-  const State& s = sim.state();
-  static constexpr const char* kAxes[3] = {"x", "y", "z"};
-  for (int a = 0; a < 3; ++a) {
-    out.put(std::string("state/corners/u_") + kAxes[a], s.corners.u[a]);
-    out.put(std::string("state/corners/v_") + kAxes[a], s.corners.v[a]);
-    out.put(std::string("state/centres/u_") + kAxes[a], s.centres.u[a]);
-    out.put(std::string("state/centres/v_") + kAxes[a], s.centres.v[a]);
-  }
-  for (int f = 0; f < kBarFamilyCount; ++f) {
-    out.put("state/damage/max_strain_" + std::to_string(f), s.damage.max_strain[f]);
-    out.put("state/damage/tension_ratio_" + std::to_string(f), s.damage.tension_ratio[f]);
-  }
-  std::vector<std::uint8_t> break_family;
-  std::vector<std::uint32_t> break_slot;
-  std::vector<std::uint64_t> break_step;
-  for (const BarBreak& b : s.damage.breaks) {
-    break_family.push_back(b.family);
-    break_slot.push_back(b.slot);
-    break_step.push_back(b.step);
-  }
-  out.put("state/damage/break_family", break_family);
-  out.put("state/damage/break_slot", break_slot);
-  out.put("state/damage/break_step", break_step);
-  out.put_scalar("state/step", s.step);
-  const EnergyLedger& l = sim.ledger();
-  out.put_scalar("ledger/external_work", l.external_work);
-  out.put_scalar("ledger/damping", l.damping);
-  out.put_scalar("ledger/absorbed", l.absorbed);
-  out.put_scalar("ledger/fracture", l.fracture);
-}
-
-void read_state(CheckpointReader& in, Simulation& sim) {
-  const LatticeGrid& g = sim.lattice().grid;
-  State s;
-  s.corners.resize(g.corner_slots());
-  s.centres.resize(g.centre_slots());
-  static constexpr const char* kAxes[3] = {"x", "y", "z"};
-  for (int a = 0; a < 3; ++a) {
-    in.read(std::string("state/corners/u_") + kAxes[a], std::span<double>(s.corners.u[a]));
-    in.read(std::string("state/corners/v_") + kAxes[a], std::span<double>(s.corners.v[a]));
-    in.read(std::string("state/centres/u_") + kAxes[a], std::span<double>(s.centres.u[a]));
-    in.read(std::string("state/centres/v_") + kAxes[a], std::span<double>(s.centres.v[a]));
-  }
-  // Damage arrays are empty unless the model has damage; create() sized them.
-  const BarDamageState& sized = sim.state().damage;
-  for (int f = 0; f < kBarFamilyCount; ++f) {
-    s.damage.max_strain[f].resize(sized.max_strain[f].size());
-    s.damage.tension_ratio[f].resize(sized.tension_ratio[f].size());
-    in.read("state/damage/max_strain_" + std::to_string(f),
-            std::span<float>(s.damage.max_strain[f]));
-    in.read("state/damage/tension_ratio_" + std::to_string(f),
-            std::span<float>(s.damage.tension_ratio[f]));
-  }
-  std::vector<std::uint8_t> break_family;
-  std::vector<std::uint32_t> break_slot;
-  std::vector<std::uint64_t> break_step;
-  in.read("state/damage/break_family", break_family);
-  in.read("state/damage/break_slot", break_slot);
-  in.read("state/damage/break_step", break_step);
-  if (in.status().ok() &&
-      (break_slot.size() != break_family.size() || break_step.size() != break_family.size())) {
-    in.fail(corrupt(in.path(), "the break lists have different lengths"));
-  }
-  for (std::size_t i = 0; in.status().ok() && i < break_family.size(); ++i) {
-    s.damage.breaks.push_back({break_family[i], break_slot[i], break_step[i]});
-  }
-  s.step = in.read_scalar<std::uint64_t>("state/step");
-  EnergyLedger l;
-  l.external_work = in.read_scalar<double>("ledger/external_work");
-  l.damping = in.read_scalar<double>("ledger/damping");
-  l.absorbed = in.read_scalar<double>("ledger/absorbed");
-  l.fracture = in.read_scalar<double>("ledger/fracture");
-  if (!in.status().ok()) return;
-  if (s.step > sim.model().report.steps) {
-    in.fail(corrupt(in.path(), "step " + std::to_string(s.step) + " is past the run's last step " +
-                                   std::to_string(sim.model().report.steps)));
-    return;
-  }
-  sim.set_state(std::move(s));
-  sim.set_ledger(l);
-}
-
-// --- Snapshots ------------------------------------------------------------------
-
-void write_snapshot(CheckpointWriter& out, std::size_t index, const Snapshot& snapshot) {
-  const std::string prefix = "snapshots/" + std::to_string(index) + "/";
-  out.put_scalar(prefix + "time", snapshot.time);
-  out.put_scalar(prefix + "step", snapshot.step);
-  out.put(prefix + "corner_displacement", snapshot.corner_displacement);
-  out.put(prefix + "corner_velocity", snapshot.corner_velocity);
-  out.put(prefix + "centre_displacement", snapshot.centre_displacement);
-  out.put(prefix + "centre_velocity", snapshot.centre_velocity);
-}
-
-Snapshot read_snapshot(CheckpointReader& in, std::size_t index) {
-  const std::string prefix = "snapshots/" + std::to_string(index) + "/";
-  Snapshot snapshot;
-  snapshot.time = in.read_scalar<double>(prefix + "time");
-  snapshot.step = in.read_scalar<std::uint64_t>(prefix + "step");
-  in.read(prefix + "corner_displacement", snapshot.corner_displacement);
-  in.read(prefix + "corner_velocity", snapshot.corner_velocity);
-  in.read(prefix + "centre_displacement", snapshot.centre_displacement);
-  in.read(prefix + "centre_velocity", snapshot.centre_velocity);
-  return snapshot;
 }
 
 }  // namespace ldem

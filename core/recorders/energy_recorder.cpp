@@ -27,18 +27,6 @@ Status EnergyRecorder::after_step(const Simulation& sim, bool last_step) {
   max_abs_residual_ = std::max(max_abs_residual_, std::abs(residual));
   max_work_ = std::max(max_work_, std::abs(l.external_work));
   if (on_sample_) on_sample_(series_, series_.size() - 1);
-  if (!std::isfinite(kinetic) || !std::isfinite(elastic)) {
-    return {StatusCode::kFailedPrecondition,
-            "unstable: the energy became non-finite at t = " + std::to_string(sim.time()) + " s",
-            "NUMERICAL_INSTABILITY"};
-  }
-  // Energy far above all the work ever put in can only come from instability.
-  if (n > 10 && kinetic + elastic > 1e3 * max_work_ + 1e-300 && max_work_ > 0) {
-    return {StatusCode::kFailedPrecondition,
-            "unstable: the energy grew to " + std::to_string(kinetic + elastic) +
-                " J, 1000 times the external work, at t = " + std::to_string(sim.time()) + " s",
-            "NUMERICAL_INSTABILITY"};
-  }
   return {};
 }
 

@@ -106,6 +106,10 @@ Result<RunOutcome> run(const RunRequest& request, Prepared prepared, RunObserver
       Status s = r->after_step(sim, n + 1 == steps);
       if (!s.ok()) return s;
     }
+    if ((n + 1) % Simulation::kStabilityCheckInterval == 0 || n + 1 == steps) {
+      Status s = sim.check_stability();
+      if (!s.ok()) return s;
+    }
     sim.commit_step();
     const auto now = Clock::now();
     if (n + 1 == steps || std::chrono::duration<double>(now - last_progress).count() >=

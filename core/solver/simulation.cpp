@@ -221,6 +221,24 @@ double Simulation::kinetic_energy() const {
   return total;
 }
 
+Status Simulation::check_stability() {
+  const double kinetic = kinetic_energy();
+  max_checked_work_ = std::max(max_checked_work_, std::abs(ledger_.external_work));
+  if (!std::isfinite(kinetic)) {
+    return {StatusCode::kFailedPrecondition,
+            "unstable: the energy became non-finite at t = " + std::to_string(time()) + " s",
+            "NUMERICAL_INSTABILITY"};
+  }
+  // Energy far above all the work ever put in can only come from instability.
+  if (state_.step > 10 && max_checked_work_ > 0 && kinetic > 1e3 * max_checked_work_) {
+    return {StatusCode::kFailedPrecondition,
+            "unstable: the kinetic energy grew to " + std::to_string(kinetic) +
+                " J, 1000 times the external work, at t = " + std::to_string(time()) + " s",
+            "NUMERICAL_INSTABILITY"};
+  }
+  return {};
+}
+
 double Simulation::mixed_elastic_energy() const {
   return elastic_energy(lattice_, state_, model_.geometry, true);
 }

@@ -57,6 +57,15 @@ class Simulation {
   /// Elastic energy (J) in the mixed form of u and u_next (after compute_step).
   double mixed_elastic_energy() const;
 
+  /// The steps between two check_stability() calls of a run.
+  static constexpr std::uint64_t kStabilityCheckInterval = 64;
+  /// The invariant of a stable run, checked after compute_step(): a finite
+  /// kinetic energy that stays below 1000 times the largest external work
+  /// seen by the checks so far (past step 10). Otherwise kFailedPrecondition,
+  /// reason NUMERICAL_INSTABILITY, saying when. Costs one pass over the
+  /// velocities.
+  Status check_stability();
+
  private:
   Simulation(const Model& model, Lattice lattice, const TimeStep& time_step);
   /// Whether a prescribed displacement still drives its DOF at t_{n+1}.
@@ -74,6 +83,7 @@ class Simulation {
   NodeCoefficients corner_coefficients_, centre_coefficients_;
   EnergyLedger ledger_;
   TimeStep time_step_;
+  double max_checked_work_ = 0;  // J: the largest |external work| check_stability() saw
   // v^{n-1/2} of the DOFs that loads and dashpots touch, saved before the sweep.
   std::vector<double> forced_v_old_, prescribed_v_old_, dashpot_v_old_;
 };

@@ -9,15 +9,13 @@
 #include <string>
 #include <string_view>
 
+#include "common/json.hpp"  // json_escape
+
 namespace ldem::server {
 
 /// Makes the default logger (and `ldem.core`) log at `level` in `format`
 /// ("text" or "json"); both already checked by check_config.
 void setup_logging(const std::string& level, const std::string& format);
-
-/// `text` as the body of a JSON string: quotes, backslashes and control
-/// characters escaped.
-std::string json_escape(std::string_view text);
 
 /// One JSON object per line: {"time":"...","level":"...","logger":"...","message":"..."}.
 class JsonFormatter final : public spdlog::formatter {

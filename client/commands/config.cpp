@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "commands/scenario_input.hpp"
+#include "common/json.hpp"
 #include "exit_codes.hpp"
 #include "remote/client_config.hpp"
 
@@ -28,17 +29,21 @@ void add_config_command(CLI::App& app, const GlobalOptions& global, int& exit_co
     }
     const double timeout = double(s->timeout.count()) / 1000;
     if (global.json()) {
-      std::printf(
-          "{\"config_file\": %s, \"config_file_found\": %s, \"server\": %s, \"server_from\": %s, "
-          "\"token_set\": %s, \"token_from\": %s, \"tls\": %s, \"tls_from\": %s, "
-          "\"ca_cert\": %s, \"tls_server_name\": %s, \"timeout_seconds\": %.9g, "
-          "\"timeout_from\": %s}\n",
-          json_quote(s->config_file.string()).c_str(), s->config_file_found ? "true" : "false",
-          json_quote(s->server).c_str(), json_quote(s->server_origin.where).c_str(),
-          s->token.empty() ? "false" : "true", json_quote(s->token_origin.where).c_str(),
-          s->tls ? "true" : "false", json_quote(s->tls_origin.where).c_str(),
-          json_quote(s->ca_cert).c_str(), json_quote(s->tls_server_name).c_str(), timeout,
-          json_quote(s->timeout_origin.where).c_str());
+      const std::string json = JsonObject()
+                                   .string("config_file", s->config_file.string())
+                                   .boolean("config_file_found", s->config_file_found)
+                                   .string("server", s->server)
+                                   .string("server_from", s->server_origin.where)
+                                   .boolean("token_set", !s->token.empty())
+                                   .string("token_from", s->token_origin.where)
+                                   .boolean("tls", s->tls)
+                                   .string("tls_from", s->tls_origin.where)
+                                   .string("ca_cert", s->ca_cert)
+                                   .string("tls_server_name", s->tls_server_name)
+                                   .number("timeout_seconds", timeout, "%.9g")
+                                   .string("timeout_from", s->timeout_origin.where)
+                                   .str();
+      std::printf("%s\n", json.c_str());
     } else {
       std::printf("config file:     %s (%s)\n", s->config_file.c_str(),
                   s->config_file_found ? "read" : "not found");

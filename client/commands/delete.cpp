@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "commands/scenario_input.hpp"
+#include "common/json.hpp"
 #include "exit_codes.hpp"
 #include "remote/remote_command.hpp"
 
@@ -28,7 +29,8 @@ void add_delete_command(CLI::App& app, const GlobalOptions& global, int& exit_co
       return;
     }
     if (global.json()) {
-      std::printf("{\"ok\": true, \"deleted\": %s}\n", json_quote(*job_id).c_str());
+      std::printf("%s\n",
+                  JsonObject().boolean("ok", true).string("deleted", *job_id).str().c_str());
     } else if (!global.quiet) {
       std::printf("deleted job %s\n", job_id->c_str());
     }

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "commands/scenario_input.hpp"
+#include "common/json.hpp"
 #include "exit_codes.hpp"
 #include "io/result_overview.hpp"
 
@@ -31,27 +32,16 @@ std::string percent(const std::optional<double>& v) {
   return v ? format("%+.2f %%", 100 * *v) : std::string("-");
 }
 
-std::string json_number(double v) {
-  return std::isfinite(v) ? format("%.17g", v) : std::string("null");
-}
-
-std::string json_number(const std::optional<double>& v) {
-  return v ? json_number(*v) : std::string("null");
-}
-
 std::string json_peak(const FkPeak& p) {
-  return "{\"frequency\": " + json_number(p.frequency) +
-         ", \"wavenumber\": " + json_number(p.wavenumber) +
-         ", \"amplitude\": " + json_number(p.amplitude) + "}";
+  return JsonObject()
+      .number("frequency", p.frequency)
+      .number("wavenumber", p.wavenumber)
+      .number("amplitude", p.amplitude)
+      .str();
 }
 
-template <typename T, typename F>
-std::string json_list(const std::vector<T>& items, F item) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    out += (i ? ", " : "") + item(items[i]);
-  }
-  return out + "]";
+std::string json_strings(const std::vector<std::string>& items) {
+  return json_array(items, [](const std::string& s) { return json_quote(s); });
 }
 
 std::string arrivals_text(const ArrivalSummary& a) {
@@ -161,81 +151,97 @@ std::string overview_text(const std::string& path, const ResultOverview& o) {
   return out;
 }
 
+std::string arrivals_json(const ArrivalSummary& a) {
+  const std::string probes = json_array(a.probes, [](const ProbeArrivals& p) {
+    return JsonObject()
+        .string("probe", p.probe)
+        .number("distance", p.distance)
+        .number("phi", p.phi_degrees)
+        .number("first_motion", p.first_motion)
+        .number("first_motion_error", p.first_motion_error)
+        .number("group_arrival", p.group_arrival)
+        .number("group_arrival_error", p.group_arrival_error)
+        .number("theory_p", p.theory_p)
+        .number("theory_s", p.theory_s)
+        .number("theory_r", p.theory_r)
+        .str();
+  });
+  return JsonObject()
+      .string("source", a.source)
+      .string("first_motion_phase", a.first_motion_phase)
+      .number("p_wave_speed", a.p_wave_speed)
+      .number("s_wave_speed", a.s_wave_speed)
+      .number("rayleigh_speed", a.rayleigh_speed)
+      .raw("probes", probes)
+      .str();
+}
+
+std::string direction_json(const DirectionAnalysis& d) {
+  const std::string samples = json_array(d.samples, [](const DirectionSample& s) {
+    return JsonObject()
+        .string("probe", s.probe)
+        .number("phi", s.phi_degrees)
+        .number("speed", s.speed)
+        .number("normalised", s.normalised)
+        .str();
+  });
+  return JsonObject()
+      .string("prefix", d.prefix)
+      .number("mean_speed", d.mean_speed)
+      .number("theory_speed", d.theory_speed)
+      .number("largest_deviation", d.largest_deviation)
+      .raw("samples", samples)
+      .str();
+}
+
+std::string fk_json(const FkMap& m) {
+  return JsonObject()
+      .string("line", m.line)
+      .number("frequency_step", m.frequency_step)
+      .number("wavenumber_step", m.wavenumber_step)
+      .raw("peak", json_peak(m.peak))
+      .raw("peak_p", json_peak(m.line_peaks[0]))
+      .raw("peak_s", json_peak(m.line_peaks[1]))
+      .raw("peak_r", json_peak(m.line_peaks[2]))
+      .str();
+}
+
 std::string overview_json(const std::string& path, const ResultOverview& o) {
-  std::string out =
-      "{\"ok\": true, \"file\": " + json_quote(path) +
-      ", \"scenario\": " + json_quote(o.scenario_name) +
-      ", \"software_version\": " + json_quote(o.software_version) +
-      ", \"created\": " + json_quote(o.created) + ", \"nodes\": " + json_number(o.nodes) +
-      ", \"bars\": " + json_number(o.bars) + ", \"steps\": " + json_number(o.steps) +
-      ", \"dt\": " + json_number(o.dt) + ", \"end_time\": " + json_number(o.end_time) +
-      ", \"wall_seconds\": " + json_number(o.wall_seconds) +
-      ", \"max_relative_residual\": " + json_number(o.max_relative_residual) +
-      ", \"probes\": " + json_list(o.probes, [](const std::string& p) { return json_quote(p); }) +
-      ", \"lines\": " +
-      json_list(o.lines,
-                [](const LineOverview& l) {
-                  return "{\"name\": " + json_quote(l.name) +
-                         ", \"points\": " + std::to_string(l.points) + "}";
-                }) +
-      ", \"snapshot_times\": " +
-      json_list(o.snapshot_times, [](double t) { return json_number(t); }) +
-      ", \"damage\": " + (o.has_damage ? "true" : "false") + ", \"derived\": ";
+  JsonObject out;
+  out.boolean("ok", true)
+      .string("file", path)
+      .string("scenario", o.scenario_name)
+      .string("software_version", o.software_version)
+      .string("created", o.created)
+      .number("nodes", o.nodes)
+      .number("bars", o.bars)
+      .number("steps", o.steps)
+      .number("dt", o.dt)
+      .number("end_time", o.end_time)
+      .number("wall_seconds", o.wall_seconds)
+      .number("max_relative_residual", o.max_relative_residual)
+      .raw("probes", json_strings(o.probes))
+      .raw("lines", json_array(o.lines,
+                               [](const LineOverview& l) {
+                                 return JsonObject()
+                                     .string("name", l.name)
+                                     .raw("points", std::to_string(l.points))
+                                     .str();
+                               }))
+      .raw("snapshot_times", json_array(o.snapshot_times, [](double t) { return json_number(t); }))
+      .boolean("damage", o.has_damage);
   if (!o.derived) {
-    return out + "null, \"derived_missing\": " + json_quote(o.derived_missing) + "}\n";
+    return out.null("derived").string("derived_missing", o.derived_missing).str() + "\n";
   }
   const DerivedProducts& d = *o.derived;
-  std::string arrivals = "null";
-  if (d.arrivals) {
-    const ArrivalSummary& a = *d.arrivals;
-    arrivals =
-        "{\"source\": " + json_quote(a.source) +
-        ", \"first_motion_phase\": " + json_quote(a.first_motion_phase) +
-        ", \"p_wave_speed\": " + json_number(a.p_wave_speed) +
-        ", \"s_wave_speed\": " + json_number(a.s_wave_speed) +
-        ", \"rayleigh_speed\": " + json_number(a.rayleigh_speed) + ", \"probes\": " +
-        json_list(a.probes,
-                  [](const ProbeArrivals& p) {
-                    return "{\"probe\": " + json_quote(p.probe) +
-                           ", \"distance\": " + json_number(p.distance) +
-                           ", \"phi\": " + json_number(p.phi_degrees) +
-                           ", \"first_motion\": " + json_number(p.first_motion) +
-                           ", \"first_motion_error\": " + json_number(p.first_motion_error) +
-                           ", \"group_arrival\": " + json_number(p.group_arrival) +
-                           ", \"group_arrival_error\": " + json_number(p.group_arrival_error) +
-                           ", \"theory_p\": " + json_number(p.theory_p) +
-                           ", \"theory_s\": " + json_number(p.theory_s) +
-                           ", \"theory_r\": " + json_number(p.theory_r) + "}";
-                  }) +
-        "}";
-  }
-  std::string direction = "null";
-  if (d.direction) {
-    direction = "{\"prefix\": " + json_quote(d.direction->prefix) +
-                ", \"mean_speed\": " + json_number(d.direction->mean_speed) +
-                ", \"theory_speed\": " + json_number(d.direction->theory_speed) +
-                ", \"largest_deviation\": " + json_number(d.direction->largest_deviation) +
-                ", \"samples\": " +
-                json_list(d.direction->samples,
-                          [](const DirectionSample& s) {
-                            return "{\"probe\": " + json_quote(s.probe) +
-                                   ", \"phi\": " + json_number(s.phi_degrees) +
-                                   ", \"speed\": " + json_number(s.speed) +
-                                   ", \"normalised\": " + json_number(s.normalised) + "}";
-                          }) +
-                "}";
-  }
-  const std::string fk = json_list(d.fk_maps, [](const FkMap& m) {
-    return "{\"line\": " + json_quote(m.line) +
-           ", \"frequency_step\": " + json_number(m.frequency_step) +
-           ", \"wavenumber_step\": " + json_number(m.wavenumber_step) +
-           ", \"peak\": " + json_peak(m.peak) + ", \"peak_p\": " + json_peak(m.line_peaks[0]) +
-           ", \"peak_s\": " + json_peak(m.line_peaks[1]) +
-           ", \"peak_r\": " + json_peak(m.line_peaks[2]) + "}";
-  });
-  return out + "{\"arrivals\": " + arrivals + ", \"direction\": " + direction + ", \"fk\": " + fk +
-         ", \"notes\": " + json_list(d.notes, [](const std::string& n) { return json_quote(n); }) +
-         "}}\n";
+  const std::string derived =
+      JsonObject()
+          .raw("arrivals", d.arrivals ? arrivals_json(*d.arrivals) : "null")
+          .raw("direction", d.direction ? direction_json(*d.direction) : "null")
+          .raw("fk", json_array(d.fk_maps, fk_json))
+          .raw("notes", json_strings(d.notes))
+          .str();
+  return out.raw("derived", derived).str() + "\n";
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // `ldemctl list`: the caller's jobs, newest first, every page.
 #include <cstdio>
 
+#include "common/json.hpp"
 #include "exit_codes.hpp"
 #include "remote/job_format.hpp"
 #include "remote/remote_command.hpp"
@@ -74,9 +75,11 @@ void add_list_command(CLI::App& app, const GlobalOptions& global, int& exit_code
     } while (!request.page_token().empty() &&
              (options->limit == 0 || int(jobs.size()) < options->limit));
     if (global.json()) {
-      std::string out = "{\"jobs\": [";
-      for (std::size_t i = 0; i < jobs.size(); ++i) out += (i ? ", " : "") + to_json_line(jobs[i]);
-      std::printf("%s]}\n", out.c_str());
+      const std::string out =
+          JsonObject()
+              .raw("jobs", json_array(jobs, [](const v1::Job& job) { return to_json_line(job); }))
+              .str();
+      std::printf("%s\n", out.c_str());
     } else if (jobs.empty()) {
       if (!global.quiet) std::fprintf(stderr, "no jobs\n");
     } else {

@@ -7,6 +7,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/scenario_input.hpp"
+#include "common/json.hpp"
 #include "exit_codes.hpp"
 #include "model/report.hpp"
 #include "render/progress_display.hpp"
@@ -78,13 +79,19 @@ void add_run_command(CLI::App& app, const GlobalOptions& global, int& exit_code)
                      info.max_relative_residual);
       }
     } else {
-      std::printf(
-          "{\"ok\": true, \"result\": %s, \"steps\": %llu, \"dt\": %.9g, \"end_time\": %.9g, "
-          "\"wall_seconds\": %.6g, \"bar_updates_per_second\": %.6g, \"threads\": %d, "
-          "\"max_relative_residual\": %.6g}\n",
-          json_quote(options->output).c_str(), static_cast<unsigned long long>(info.steps), info.dt,
-          info.end_time, info.wall_seconds, info.bar_updates_per_second, info.threads,
-          info.max_relative_residual);
+      const std::string json =
+          JsonObject()
+              .boolean("ok", true)
+              .string("result", options->output)
+              .integer("steps", info.steps)
+              .number("dt", info.dt, "%.9g")
+              .number("end_time", info.end_time, "%.9g")
+              .number("wall_seconds", info.wall_seconds, "%.6g")
+              .number("bar_updates_per_second", info.bar_updates_per_second, "%.6g")
+              .raw("threads", std::to_string(info.threads))
+              .number("max_relative_residual", info.max_relative_residual, "%.6g")
+              .str();
+      std::printf("%s\n", json.c_str());
     }
     exit_code = kExitOk;
   });

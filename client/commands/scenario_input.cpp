@@ -4,49 +4,15 @@
 #include "exit_codes.hpp"
 #include "io/scenario_file.hpp"
 #include "model/validate.hpp"
+#include "render/error_json.hpp"
 
 namespace ldem::cli {
 
-std::string json_quote(std::string_view text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
 void print_status(const Status& status, const GlobalOptions& global) {
   if (global.format == "json") {
-    std::string out = "{\"ok\": false, \"code\": " + json_quote(status_code_name(status.code())) +
-                      ", \"message\": " + json_quote(status.message()) +
-                      ", \"reason\": " + json_quote(status.reason()) + ", \"violations\": [";
-    for (std::size_t i = 0; i < status.violations().size(); ++i) {
-      const FieldViolation& v = status.violations()[i];
-      out += (i ? ", " : "") + std::string("{\"field\": ") + json_quote(v.field) +
-             ", \"reason\": " + json_quote(v.reason) + "}";
-    }
-    std::printf("%s]}\n", out.c_str());
+    std::printf("%s\n", error_json(status_code_name(status.code()), status.message(),
+                                   status.reason(), status.violations())
+                            .c_str());
     return;
   }
   std::fprintf(stderr, "error: %s\n", status.message().c_str());

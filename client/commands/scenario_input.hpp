@@ -32,7 +32,4 @@ std::optional<PreparedModel> load_and_prepare(const std::filesystem::path& path,
 /// Prints a failed status for people, or as a JSON object on stdout.
 void print_status(const Status& status, const GlobalOptions& global);
 
-/// A JSON string literal.
-std::string json_quote(std::string_view text);
-
 }  // namespace ldem::cli

@@ -5,6 +5,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/scenario_input.hpp"
+#include "common/json.hpp"
 #include "exit_codes.hpp"
 #include "io/scenario_file.hpp"
 #include "model/report.hpp"
@@ -27,19 +28,23 @@ struct ReportFacts {
 };
 
 void print_json_report(const ReportFacts& r) {
-  std::string warnings;
-  for (std::size_t i = 0; i < r.warnings.size(); ++i) {
-    warnings += (i ? ", " : "") + json_quote(r.warnings[i]);
-  }
-  std::printf(
-      "{\"ok\": true, \"name\": %s, \"cells\": %llu, \"nodes\": %llu, \"bars\": %llu, "
-      "\"memory_estimate_bytes\": %llu, \"dt\": %.9g, \"dt_limit\": %.9g, \"steps\": %llu, "
-      "\"lambda_min\": %.9g, \"cells_per_wavelength\": %.9g, \"warnings\": [%s]}\n",
-      json_quote(r.name).c_str(), static_cast<unsigned long long>(r.cells),
-      static_cast<unsigned long long>(r.nodes), static_cast<unsigned long long>(r.bars),
-      static_cast<unsigned long long>(r.memory_estimate_bytes), r.dt, r.dt_limit,
-      static_cast<unsigned long long>(r.steps), r.lambda_min, r.cells_per_wavelength,
-      warnings.c_str());
+  const std::string json =
+      JsonObject()
+          .boolean("ok", true)
+          .string("name", r.name)
+          .integer("cells", r.cells)
+          .integer("nodes", r.nodes)
+          .integer("bars", r.bars)
+          .integer("memory_estimate_bytes", r.memory_estimate_bytes)
+          .number("dt", r.dt, "%.9g")
+          .number("dt_limit", r.dt_limit, "%.9g")
+          .integer("steps", r.steps)
+          .number("lambda_min", r.lambda_min, "%.9g")
+          .number("cells_per_wavelength", r.cells_per_wavelength, "%.9g")
+          .raw("warnings",
+               json_array(r.warnings, [](const std::string& w) { return json_quote(w); }))
+          .str();
+  std::printf("%s\n", json.c_str());
 }
 
 ReportFacts facts_of(const Model& m, const ModelReport& r) {

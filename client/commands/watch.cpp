@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "commands/scenario_input.hpp"
+#include "common/json.hpp"
 #include "exit_codes.hpp"
 #include "remote/job_follower.hpp"
 #include "remote/job_format.hpp"
@@ -116,12 +117,16 @@ int fetch_result(Connection& connection, const v1::Job& job, const std::string& 
   }
   const Download& d = *result.download;
   if (global.json()) {
-    std::printf(
-        "{\"ok\": true, \"job_id\": %s, \"path\": %s, \"size_bytes\": %llu, \"sha256\": %s, "
-        "\"resumed_from\": %llu, \"wall_seconds\": %.6g}\n",
-        json_quote(job.job_id()).c_str(), json_quote(d.path.string()).c_str(),
-        static_cast<unsigned long long>(d.size_bytes), json_quote(d.sha256).c_str(),
-        static_cast<unsigned long long>(d.resumed_from), d.wall_seconds);
+    const std::string json = JsonObject()
+                                 .boolean("ok", true)
+                                 .string("job_id", job.job_id())
+                                 .string("path", d.path.string())
+                                 .integer("size_bytes", d.size_bytes)
+                                 .string("sha256", d.sha256)
+                                 .integer("resumed_from", d.resumed_from)
+                                 .number("wall_seconds", d.wall_seconds, "%.6g")
+                                 .str();
+    std::printf("%s\n", json.c_str());
   } else if (!global.quiet) {
     std::fprintf(
         stderr, "wrote %s (%s, SHA-256 verified%s%s)\n", d.path.c_str(),

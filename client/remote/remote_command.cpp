@@ -7,6 +7,7 @@
 
 #include "commands/scenario_input.hpp"
 #include "exit_codes.hpp"
+#include "render/error_json.hpp"
 
 namespace ldem::cli {
 
@@ -34,14 +35,8 @@ std::unique_ptr<Connection> connect(const GlobalOptions& global, int& exit_code)
 void report(const RemoteError& error, const GlobalOptions& global, int& exit_code) {
   exit_code = error.exit_code;
   if (global.json()) {
-    std::string out = "{\"ok\": false, \"code\": " + json_quote(error.code) +
-                      ", \"message\": " + json_quote(error.message) +
-                      ", \"reason\": " + json_quote(error.reason) + ", \"violations\": [";
-    for (std::size_t i = 0; i < error.violations.size(); ++i) {
-      out += (i ? ", " : "") + std::string("{\"field\": ") + json_quote(error.violations[i].field) +
-             ", \"reason\": " + json_quote(error.violations[i].reason) + "}";
-    }
-    std::printf("%s]}\n", out.c_str());
+    std::printf("%s\n",
+                error_json(error.code, error.message, error.reason, error.violations).c_str());
     return;
   }
   std::fprintf(stderr, "error: %s\n", error.message.c_str());

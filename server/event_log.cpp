@@ -7,15 +7,6 @@
 
 namespace ldem::server {
 
-EventLog::Tail& EventLog::tail_locked(const std::string& job_id) {
-  auto it = tails_.find(job_id);
-  if (it == tails_.end()) {
-    it = tails_.emplace(job_id, Tail{}).first;
-    it->second.next_sequence = store_.last_sequence(job_id) + 1;
-  }
-  return it->second;
-}
-
 void EventLog::wake_all(std::vector<std::weak_ptr<LogWaiter>>& waiters) {
   for (auto& weak : waiters) {
     if (auto waiter = weak.lock()) waiter->wake();
@@ -23,17 +14,28 @@ void EventLog::wake_all(std::vector<std::weak_ptr<LogWaiter>>& waiters) {
   waiters.clear();
 }
 
+namespace {
+bool is_terminal(v1::Job::State s) {
+  return s == v1::Job::SUCCEEDED || s == v1::Job::FAILED || s == v1::Job::CANCELLED;
+}
+}  // namespace
+
 Result<std::vector<v1::JobEvent>> EventLog::publish(const std::string& job_id,
                                                     std::vector<v1::JobEvent> events,
                                                     const v1::Job* job) {
   std::lock_guard publishing(publish_mutex_);
-  std::uint64_t next;
+  std::uint64_t next = 0;
   {
     std::lock_guard lock(mutex_);
-    next = tail_locked(job_id).next_sequence;
+    if (auto it = tails_.find(job_id); it != tails_.end()) next = it->second.next_sequence;
+  }
+  if (next == 0) {  // no live tail: the database has the log's end
+    auto last = store_.last_sequence(job_id);
+    if (!last.ok()) return last.status();
+    next = last.value() + 1;
   }
   const auto now = now_timestamp();
-  bool closes = false;
+  bool closes = job && is_terminal(job->state());
   for (v1::JobEvent& e : events) {
     e.set_sequence(next++);
     if (!e.has_time()) *e.mutable_time() = now;
@@ -46,35 +48,47 @@ Result<std::vector<v1::JobEvent>> EventLog::publish(const std::string& job_id,
   std::vector<std::weak_ptr<LogWaiter>> to_wake;
   {
     std::lock_guard lock(mutex_);
-    Tail& tail = tail_locked(job_id);
-    tail.next_sequence = next;
     if (closes) {
-      to_wake = std::move(tail.waiters);
-      tails_.erase(job_id);
-    } else {
-      for (const v1::JobEvent& e : events) tail.recent.push_back(e);
-      while (tail.recent.size() > memory_events_per_job_) tail.recent.pop_front();
-      if (!events.empty()) to_wake = std::move(tail.waiters);
-      tail.waiters.clear();
+      if (auto it = tails_.find(job_id); it != tails_.end()) {
+        to_wake = std::move(it->second.waiters);
+        tails_.erase(it);
+      }
+    } else if (!events.empty()) {
+      auto it = tails_.find(job_id);
+      // A new tail only with the job's live record in hand: events alone
+      // could belong to a job deleted meanwhile, whose tail no one would end.
+      if (it == tails_.end() && job) it = tails_.emplace(job_id, Tail{}).first;
+      if (it != tails_.end()) {
+        Tail& tail = it->second;
+        // A tail made by a waiter since this publish began may already count
+        // these events (it read the database after the commit).
+        for (const v1::JobEvent& e : events) {
+          if (e.sequence() >= tail.next_sequence) tail.recent.push_back(e);
+        }
+        tail.next_sequence = std::max(tail.next_sequence, next);
+        while (tail.recent.size() > memory_events_per_job_) tail.recent.pop_front();
+        to_wake = std::move(tail.waiters);
+        tail.waiters.clear();
+      }
     }
   }
   wake_all(to_wake);
   return events;
 }
 
-std::vector<v1::JobEvent> EventLog::read(const std::string& job_id, std::uint64_t from,
-                                         std::size_t limit) {
+Result<std::vector<v1::JobEvent>> EventLog::read(const std::string& job_id, std::uint64_t from,
+                                                 std::size_t limit) {
   {
     std::lock_guard lock(mutex_);
     auto it = tails_.find(job_id);
     if (it != tails_.end()) {
       const Tail& tail = it->second;
-      if (from >= tail.next_sequence) return {};
+      if (from >= tail.next_sequence) return std::vector<v1::JobEvent>{};
       if (!tail.recent.empty() && from >= tail.recent.front().sequence()) {
         const std::size_t first = from - tail.recent.front().sequence();
         const std::size_t count = std::min(limit, tail.recent.size() - first);
-        return {tail.recent.begin() + std::ptrdiff_t(first),
-                tail.recent.begin() + std::ptrdiff_t(first + count)};
+        return std::vector<v1::JobEvent>(tail.recent.begin() + std::ptrdiff_t(first),
+                                         tail.recent.begin() + std::ptrdiff_t(first + count));
       }
     }
   }
@@ -83,12 +97,26 @@ std::vector<v1::JobEvent> EventLog::read(const std::string& job_id, std::uint64_
   return store_.events(job_id, from, limit);
 }
 
-bool EventLog::wait(const std::string& job_id, std::uint64_t from,
-                    std::weak_ptr<LogWaiter> waiter) {
+Result<bool> EventLog::wait(const std::string& job_id, std::uint64_t from,
+                            std::weak_ptr<LogWaiter> waiter) {
   std::lock_guard lock(mutex_);
-  Tail& tail = tail_locked(job_id);
-  if (from < tail.next_sequence) return false;
-  tail.waiters.push_back(std::move(waiter));
+  auto it = tails_.find(job_id);
+  if (it == tails_.end()) {
+    // No live tail: the job is queued (its first events came with the
+    // insert), or it has ended or been deleted, which a tail made now would
+    // outlive, never to be woken. Only a live job gets one; it starts at the
+    // database's end, which the mutex keeps a publisher from passing by.
+    auto job = store_.get(job_id);
+    if (!job.ok()) return job.status();
+    if (!job.value() || is_terminal(job.value()->state())) return false;
+    auto last = store_.last_sequence(job_id);
+    if (!last.ok()) return last.status();
+    if (from <= last.value()) return false;
+    it = tails_.emplace(job_id, Tail{}).first;
+    it->second.next_sequence = last.value() + 1;
+  }
+  if (from < it->second.next_sequence) return false;
+  it->second.waiters.push_back(std::move(waiter));
   return true;
 }
 

@@ -41,24 +41,31 @@ class EventLog {
                                             std::vector<v1::JobEvent> events,
                                             const v1::Job* job = nullptr);
 
-  /// Up to `limit` events of the job with sequence >= `from`, in order.
-  std::vector<v1::JobEvent> read(const std::string& job_id, std::uint64_t from, std::size_t limit);
+  /// Up to `limit` events of the job with sequence >= `from`, in order; an
+  /// error when the database cannot be read (never a short answer).
+  Result<std::vector<v1::JobEvent>> read(const std::string& job_id, std::uint64_t from,
+                                         std::size_t limit);
 
   /// Registers `waiter` to be woken once when the job has an event with
-  /// sequence >= `from`, or when the log is closed or deleted. Returns false
-  /// (and registers nothing) when such an event already exists: read again.
-  bool wait(const std::string& job_id, std::uint64_t from, std::weak_ptr<LogWaiter> waiter);
+  /// sequence >= `from`, or when its log is closed or deleted. Returns false
+  /// (and registers nothing) when there is nothing to wait for: such an event
+  /// already exists, or the job has ended or is gone; read again.
+  Result<bool> wait(const std::string& job_id, std::uint64_t from,
+                    std::weak_ptr<LogWaiter> waiter);
 
   /// Wakes the job's waiters and forgets the job (it was deleted).
   void forget(const std::string& job_id);
 
  private:
+  // The in-memory end of a live job's log. A tail exists only for a job that
+  // has not ended, and its next_sequence is never ahead of the database, so
+  // "from >= next_sequence" truly means "nothing yet". Made by a publish or
+  // by a waiter of a live job; dropped when the log is closed or deleted.
   struct Tail {
     std::uint64_t next_sequence = 1;
     std::deque<v1::JobEvent> recent;  // the latest events, contiguous, ending at next_sequence - 1
     std::vector<std::weak_ptr<LogWaiter>> waiters;
   };
-  Tail& tail_locked(const std::string& job_id);  // mutex_ held
   static void wake_all(std::vector<std::weak_ptr<LogWaiter>>& waiters);
 
   JobStore& store_;

@@ -95,14 +95,19 @@ std::optional<v1::Job> JobServiceImpl::owned_job(grpc::CallbackServerContext& co
     error = invalid(context, "job_id", "must not be empty");
     return std::nullopt;
   }
-  std::optional<v1::Job> job = store_.get(job_id);
+  auto found = store_.get(job_id);
+  if (!found.ok()) {
+    error = to_grpc(context, found.status());
+    return std::nullopt;
+  }
+  std::optional<v1::Job>& job = found.value();
   // Another owner's job looks exactly like one that does not exist.
   if (!job || job->owner() != *owner) {
     error = error_status(context, grpc::StatusCode::NOT_FOUND, "no job " + job_id, "JOB_NOT_FOUND",
                          {{"job_id", job_id}});
     return std::nullopt;
   }
-  return job;
+  return std::move(job);
 }
 
 grpc::Status JobServiceImpl::check_limits(grpc::CallbackServerContext& context,
@@ -167,8 +172,10 @@ grpc::Status JobServiceImpl::submit(grpc::CallbackServerContext& context,
   // AIP-155: a request id seen before gives back its job, whatever else the
   // request says.
   if (!request.request_id().empty()) {
-    if (auto existing = store_.find_by_request(*owner, request.request_id())) {
-      response = *std::move(existing);
+    auto existing = store_.find_by_request(*owner, request.request_id());
+    if (!existing.ok()) return to_grpc(context, existing.status());
+    if (existing.value()) {
+      response = *std::move(existing).value();
       return grpc::Status::OK;
     }
   }
@@ -194,7 +201,9 @@ grpc::Status JobServiceImpl::submit(grpc::CallbackServerContext& context,
                          {"estimate", std::to_string(report.memory_estimate_bytes)},
                          {"limit", std::to_string(config_limits.max_memory_bytes())}});
   }
-  if (store_.count_queued(*owner) >= config_limits.max_queued_per_owner()) {
+  const auto queued = store_.count_queued(*owner);
+  if (!queued.ok()) return to_grpc(context, queued.status());
+  if (queued.value() >= config_limits.max_queued_per_owner()) {
     return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
                         "you have " + std::to_string(config_limits.max_queued_per_owner()) +
                             " jobs queued, this server's limit (limits.max_queued_per_owner)",
@@ -282,7 +291,9 @@ grpc::Status JobServiceImpl::list(grpc::CallbackServerContext& context,
     }
     query.before_row = row;
   }
-  JobPage page = store_.list(query);
+  auto listed = store_.list(query);
+  if (!listed.ok()) return to_grpc(context, listed.status());
+  JobPage& page = listed.value();
   for (v1::Job& job : page.jobs) *response.add_jobs() = std::move(job);
   if (page.more) response.set_next_page_token(std::to_string(page.last_row) + "." + hash);
   return grpc::Status::OK;

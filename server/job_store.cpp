@@ -38,14 +38,33 @@ CREATE TABLE IF NOT EXISTS events (
 PRAGMA user_version = 1;
 )sql";
 
+// Busy or locked: another connection holds the database for longer than the
+// busy timeout; the caller may retry. Corrupt: nothing read from it can be
+// trusted. Anything else is a fault of this process or its environment.
+StatusCode code_of(int sqlite_code) {
+  switch (sqlite_code & 0xff) {
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+      return StatusCode::kUnavailable;
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+      return StatusCode::kDataLoss;
+    default:
+      return StatusCode::kInternal;
+  }
+}
+
 Status db_error(sqlite3* db, const std::string& what) {
-  return {StatusCode::kUnavailable, "job database: " + what + ": " + sqlite3_errmsg(db),
+  const int code = sqlite3_extended_errcode(db);
+  return {code_of(code),
+          "job database: " + what + ": " + sqlite3_errmsg(db) + " (SQLite code " +
+              std::to_string(code) + ")",
           "DATABASE_ERROR"};
 }
 
 class Statement {
  public:
-  Statement(sqlite3* db, const char* sql) {
+  Statement(sqlite3* db, const char* sql) : db_(db) {
     if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) stmt_ = nullptr;
   }
   ~Statement() { sqlite3_finalize(stmt_); }
@@ -77,7 +96,21 @@ class Statement {
     return {static_cast<const char*>(data), std::size_t(sqlite3_column_bytes(stmt_, i))};
   }
 
+  /// Steps through every row, calling `row()` for each (it returns false to
+  /// stop early). A query ends only at SQLITE_DONE: any other code is an
+  /// error named by `what`, never a short answer.
+  template <typename OnRow>
+  Status each_row(const std::string& what, OnRow&& row) {
+    for (;;) {
+      const int rc = step();
+      if (rc == SQLITE_DONE) return {};
+      if (rc != SQLITE_ROW) return db_error(db_, what);
+      if (!row()) return {};
+    }
+  }
+
  private:
+  sqlite3* db_;
   sqlite3_stmt* stmt_ = nullptr;
 };
 
@@ -103,10 +136,46 @@ class Transaction {
   bool open_;
 };
 
-v1::Job parse_job(const std::string& bytes) {
-  v1::Job job;
-  job.ParseFromString(bytes);
+template <typename Message>
+Status parse_into(Message& message, const std::string& bytes, const std::string& what) {
+  if (message.ParseFromString(bytes)) return {};
+  return {StatusCode::kDataLoss, "job database: " + what + " cannot be parsed (corrupt record)",
+          "DATABASE_ERROR"};
+}
+
+// The single Job of a query on one job (`what` names it in errors).
+Result<std::optional<v1::Job>> one_job(Statement& q, const std::string& what) {
+  std::optional<v1::Job> job;
+  Status parsed;
+  Status read = q.each_row(what, [&] {
+    parsed = parse_into(job.emplace(), q.blob_at(0), what);
+    return false;
+  });
+  if (!read.ok()) return read;
+  if (!parsed.ok()) return parsed;
   return job;
+}
+
+Result<std::vector<v1::Job>> all_jobs(Statement& q, const std::string& what) {
+  std::vector<v1::Job> jobs;
+  Status parsed;
+  Status read = q.each_row(what, [&] {
+    parsed = parse_into(jobs.emplace_back(), q.blob_at(0), what);
+    return parsed.ok();
+  });
+  if (!read.ok()) return read;
+  if (!parsed.ok()) return parsed;
+  return jobs;
+}
+
+Result<std::uint64_t> one_count(Statement& q, const std::string& what) {
+  std::uint64_t count = 0;
+  Status read = q.each_row(what, [&] {
+    count = std::uint64_t(q.int_at(0));
+    return false;
+  });
+  if (!read.ok()) return read;
+  return count;
 }
 
 bool append_events(sqlite3* db, const std::string& job_id,
@@ -165,7 +234,9 @@ Result<InsertOutcome> JobStore::insert(const v1::Job& job, const v1::Scenario& s
   if (!job.request_id().empty()) {
     Statement existing(db, "SELECT job FROM jobs WHERE owner = ? AND request_id = ?");
     existing.bind(1, job.owner()).bind(2, job.request_id());
-    if (existing.step() == SQLITE_ROW) return InsertOutcome{parse_job(existing.blob_at(0)), false};
+    auto found = one_job(existing, "the job with request id " + job.request_id());
+    if (!found.ok()) return found.status();
+    if (found.value()) return InsertOutcome{*std::move(found).value(), false};
   }
   Transaction tx(db);
   if (!tx.open()) return db_error(db, "cannot begin a transaction");
@@ -227,55 +298,63 @@ Status JobStore::remove(const std::string& job_id) {
   return {};
 }
 
-std::optional<v1::Job> JobStore::get(const std::string& job_id) {
+Result<std::optional<v1::Job>> JobStore::get(const std::string& job_id) {
   std::lock_guard lock(reader_->mutex);
   Statement q(reader_->db, "SELECT job FROM jobs WHERE job_id = ?");
   q.bind(1, job_id);
-  if (q.step() != SQLITE_ROW) return std::nullopt;
-  return parse_job(q.blob_at(0));
+  return one_job(q, "job " + job_id);
 }
 
-std::optional<v1::Job> JobStore::find_by_request(const std::string& owner,
-                                                 const std::string& request_id) {
+Result<std::optional<v1::Job>> JobStore::find_by_request(const std::string& owner,
+                                                         const std::string& request_id) {
   std::lock_guard lock(reader_->mutex);
   Statement q(reader_->db, "SELECT job FROM jobs WHERE owner = ? AND request_id = ?");
   q.bind(1, owner).bind(2, request_id);
-  if (q.step() != SQLITE_ROW) return std::nullopt;
-  return parse_job(q.blob_at(0));
+  return one_job(q, "the job with request id " + request_id);
 }
 
-std::optional<v1::Scenario> JobStore::scenario(const std::string& job_id) {
+Result<std::optional<v1::Scenario>> JobStore::scenario(const std::string& job_id) {
   std::lock_guard lock(reader_->mutex);
   Statement q(reader_->db, "SELECT scenario FROM jobs WHERE job_id = ?");
   q.bind(1, job_id);
-  if (q.step() != SQLITE_ROW) return std::nullopt;
-  v1::Scenario scenario;
-  if (!scenario.ParseFromString(q.blob_at(0))) return std::nullopt;
+  std::optional<v1::Scenario> scenario;
+  Status parsed;
+  Status read = q.each_row("the scenario of job " + job_id, [&] {
+    parsed = parse_into(scenario.emplace(), q.blob_at(0), "the scenario of job " + job_id);
+    return false;
+  });
+  if (!read.ok()) return read;
+  if (!parsed.ok()) return parsed;
   return scenario;
 }
 
-std::vector<v1::JobEvent> JobStore::events(const std::string& job_id, std::uint64_t from,
-                                           std::size_t limit) {
+Result<std::vector<v1::JobEvent>> JobStore::events(const std::string& job_id, std::uint64_t from,
+                                                   std::size_t limit) {
   std::lock_guard lock(reader_->mutex);
   Statement q(reader_->db,
               "SELECT event FROM events WHERE job_id = ? AND sequence >= ? "
               "ORDER BY sequence LIMIT ?");
   q.bind(1, job_id).bind(2, std::int64_t(from)).bind(3, std::int64_t(limit));
   std::vector<v1::JobEvent> out;
-  while (q.step() == SQLITE_ROW) {
-    out.emplace_back().ParseFromString(q.blob_at(0));
-  }
+  const std::string what = "the events of job " + job_id;
+  Status parsed;
+  Status read = q.each_row(what, [&] {
+    parsed = parse_into(out.emplace_back(), q.blob_at(0), what);
+    return parsed.ok();
+  });
+  if (!read.ok()) return read;
+  if (!parsed.ok()) return parsed;
   return out;
 }
 
-std::uint64_t JobStore::last_sequence(const std::string& job_id) {
+Result<std::uint64_t> JobStore::last_sequence(const std::string& job_id) {
   std::lock_guard lock(reader_->mutex);
   Statement q(reader_->db, "SELECT COALESCE(MAX(sequence), 0) FROM events WHERE job_id = ?");
   q.bind(1, job_id);
-  return q.step() == SQLITE_ROW ? std::uint64_t(q.int_at(0)) : 0;
+  return one_count(q, "the last event of job " + job_id);
 }
 
-JobPage JobStore::list(const ListQuery& query) {
+Result<JobPage> JobStore::list(const ListQuery& query) {
   std::string sql = "SELECT row, job FROM jobs WHERE 1";
   if (query.owner) sql += " AND owner = ?";
   if (query.state != v1::Job::STATE_UNSPECIFIED) sql += " AND state = ?";
@@ -298,47 +377,52 @@ JobPage JobStore::list(const ListQuery& query) {
   }
   q.bind(i, std::int64_t(query.limit) + 1);  // one more tells whether a page follows
   JobPage page;
-  while (q.step() == SQLITE_ROW) {
+  Status parsed;
+  Status read = q.each_row("the job list", [&] {
     if (int(page.jobs.size()) == query.limit) {
       page.more = true;
-      break;
+      return false;
     }
     page.last_row = q.int_at(0);
-    page.jobs.push_back(parse_job(q.blob_at(1)));
-  }
+    parsed = parse_into(page.jobs.emplace_back(), q.blob_at(1), "a listed job");
+    return parsed.ok();
+  });
+  if (!read.ok()) return read;
+  if (!parsed.ok()) return parsed;
   return page;
 }
 
-std::optional<v1::Job> JobStore::next_queued() {
+Result<std::optional<v1::Job>> JobStore::next_queued() {
   std::lock_guard lock(reader_->mutex);
   Statement q(reader_->db,
               "SELECT job FROM jobs WHERE state = ? ORDER BY priority DESC, row ASC LIMIT 1");
   q.bind(1, std::int64_t(v1::Job::QUEUED));
-  if (q.step() != SQLITE_ROW) return std::nullopt;
-  return parse_job(q.blob_at(0));
+  return one_job(q, "the next queued job");
 }
 
-std::vector<v1::Job> JobStore::in_state(v1::Job::State state) {
+Result<std::vector<v1::Job>> JobStore::in_state(v1::Job::State state) {
   std::lock_guard lock(reader_->mutex);
   Statement q(reader_->db, "SELECT job FROM jobs WHERE state = ? ORDER BY row");
   q.bind(1, std::int64_t(state));
-  std::vector<v1::Job> out;
-  while (q.step() == SQLITE_ROW) out.push_back(parse_job(q.blob_at(0)));
-  return out;
+  return all_jobs(q, "the " + v1::Job::State_Name(state) + " jobs");
 }
 
-std::uint64_t JobStore::count_queued(const std::string& owner) {
+Result<std::uint64_t> JobStore::count_queued(const std::string& owner) {
   std::lock_guard lock(reader_->mutex);
   Statement q(reader_->db, "SELECT COUNT(*) FROM jobs WHERE owner = ? AND state = ?");
   q.bind(1, owner).bind(2, std::int64_t(v1::Job::QUEUED));
-  return q.step() == SQLITE_ROW ? std::uint64_t(q.int_at(0)) : 0;
+  return one_count(q, "the queued jobs of " + owner);
 }
 
-std::map<v1::Job::State, std::uint64_t> JobStore::count_by_state() {
+Result<std::map<v1::Job::State, std::uint64_t>> JobStore::count_by_state() {
   std::lock_guard lock(reader_->mutex);
   Statement q(reader_->db, "SELECT state, COUNT(*) FROM jobs GROUP BY state");
   std::map<v1::Job::State, std::uint64_t> out;
-  while (q.step() == SQLITE_ROW) out[v1::Job::State(q.int_at(0))] = std::uint64_t(q.int_at(1));
+  Status read = q.each_row("the job counts", [&] {
+    out[v1::Job::State(q.int_at(0))] = std::uint64_t(q.int_at(1));
+    return true;
+  });
+  if (!read.ok()) return read;
   return out;
 }
 

@@ -61,22 +61,27 @@ class JobStore {
   /// Deletes the job, its labels and its events.
   Status remove(const std::string& job_id);
 
-  std::optional<v1::Job> get(const std::string& job_id);
+  // Reads. Each tells "no such row" (an empty optional or list) from a
+  // failed read (an error Status: UNAVAILABLE for a busy or locked database,
+  // DATA_LOSS for a corrupt one, INTERNAL otherwise), so that an error is
+  // never taken for the end of the data.
+  Result<std::optional<v1::Job>> get(const std::string& job_id);
   /// The owner's job submitted with `request_id` (AIP-155), if any.
-  std::optional<v1::Job> find_by_request(const std::string& owner, const std::string& request_id);
-  std::optional<v1::Scenario> scenario(const std::string& job_id);
+  Result<std::optional<v1::Job>> find_by_request(const std::string& owner,
+                                                 const std::string& request_id);
+  Result<std::optional<v1::Scenario>> scenario(const std::string& job_id);
   /// The job's events with sequence >= `from`, at most `limit`, in order.
-  std::vector<v1::JobEvent> events(const std::string& job_id, std::uint64_t from,
-                                   std::size_t limit);
+  Result<std::vector<v1::JobEvent>> events(const std::string& job_id, std::uint64_t from,
+                                           std::size_t limit);
   /// The highest event sequence of the job (0: none).
-  std::uint64_t last_sequence(const std::string& job_id);
+  Result<std::uint64_t> last_sequence(const std::string& job_id);
 
-  JobPage list(const ListQuery& query);
+  Result<JobPage> list(const ListQuery& query);
   /// The QUEUED job to run next: highest priority, then oldest.
-  std::optional<v1::Job> next_queued();
-  std::vector<v1::Job> in_state(v1::Job::State state);
-  std::uint64_t count_queued(const std::string& owner);
-  std::map<v1::Job::State, std::uint64_t> count_by_state();
+  Result<std::optional<v1::Job>> next_queued();
+  Result<std::vector<v1::Job>> in_state(v1::Job::State state);
+  Result<std::uint64_t> count_queued(const std::string& owner);
+  Result<std::map<v1::Job::State, std::uint64_t>> count_by_state();
 
  private:
   struct Connection;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 
+#include "job_state.hpp"
 #include "proto_convert.hpp"
 #include "sha256.hpp"
 
@@ -21,36 +22,7 @@ constexpr auto kCancelGrace = std::chrono::seconds(5);
 // Events handed to the event log in one transaction at most.
 constexpr std::size_t kMaxBatch = 256;
 
-bool is_terminal(v1::Job::State state) {
-  return state == v1::Job::SUCCEEDED || state == v1::Job::FAILED || state == v1::Job::CANCELLED;
-}
-
-v1::JobEvent state_change(v1::Job::State state, int attempt, std::string message,
-                          const v1::Failure* failure = nullptr) {
-  v1::JobEvent e;
-  e.set_attempt(attempt);
-  auto* change = e.mutable_state_change();
-  change->set_state(state);
-  change->set_attempt(attempt);
-  change->set_message(std::move(message));
-  if (failure) *change->mutable_failure() = *failure;
-  return e;
-}
-
-// The last two events of every job: its terminal state and the outcome.
-void end_job(v1::Job& job, v1::Job::State state, const std::string& message,
-             std::vector<v1::JobEvent>& events) {
-  job.set_state(state);
-  *job.mutable_end_time() = now_timestamp();
-  const v1::Failure* failure = state == v1::Job::FAILED ? &job.failure() : nullptr;
-  events.push_back(state_change(state, job.attempt(), message, failure));
-  v1::JobEvent outcome;
-  outcome.set_attempt(job.attempt());
-  outcome.mutable_outcome()->set_state(state);
-  if (failure) *outcome.mutable_outcome()->mutable_failure() = *failure;
-  if (state == v1::Job::SUCCEEDED) *outcome.mutable_outcome()->mutable_result() = job.result();
-  events.push_back(std::move(outcome));
-}
+using job_state::is_terminal;
 
 void remove_quietly(const fs::path& path) {
   std::error_code ignored;
@@ -89,48 +61,43 @@ Scheduler::~Scheduler() {
   if (thread_.joinable()) shutdown();
 }
 
-Result<v1::Job> Scheduler::update(const std::string& job_id, const Change& change) {
-  std::lock_guard lock(job_mutex_);
-  std::optional<v1::Job> job = store_.get(job_id);
-  if (!job) return Status(StatusCode::kNotFound, "no job " + job_id, "JOB_NOT_FOUND");
-  std::vector<v1::JobEvent> events;
-  Status changed = change(*job, events);
-  if (!changed.ok()) return changed;
-  *job->mutable_update_time() = now_timestamp();
-  for (v1::JobEvent& e : events) {
-    if (e.attempt() == 0) e.set_attempt(job->attempt());
+Result<v1::Job> Scheduler::store(const std::string& job_id, job_state::Transition& t) {
+  for (v1::JobEvent& e : t.events) {
+    if (e.attempt() == 0) e.set_attempt(t.job.attempt());
   }
-  auto published = log_.publish(job_id, std::move(events), &*job);
+  auto published = log_.publish(job_id, std::move(t.events), &t.job);
+  t.events.clear();
   if (!published.ok()) return published.status();
-  return *std::move(job);
+  return t.job;
+}
+
+Result<job_state::Transition> Scheduler::apply(const std::string& job_id, const Step& step) {
+  std::lock_guard lock(job_mutex_);
+  auto found = store_.get(job_id);
+  if (!found.ok()) return found.status();
+  if (!found.value()) return Status(StatusCode::kNotFound, "no job " + job_id, "JOB_NOT_FOUND");
+  const v1::Job& before = *found.value();
+  auto stepped = step(before);
+  if (!stepped.ok()) return stepped.status();
+  job_state::Transition& t = stepped.value();
+  if (t.events.empty() && t.job.SerializeAsString() == before.SerializeAsString()) return stepped;
+  auto stored = store(job_id, t);
+  if (!stored.ok()) return stored.status();
+  return stepped;
 }
 
 Status Scheduler::recover() {
-  for (const v1::Job& interrupted : store_.in_state(v1::Job::RUNNING)) {
-    const int max_attempts = int(config_.max_attempts());
-    auto recovered = update(interrupted.job_id(), [&](v1::Job& job, auto& events) {
-      job.set_cancel_requested(false);
-      if (job.attempt() >= max_attempts) {
-        *job.mutable_failure() =
-            make_failure("TOO_MANY_ATTEMPTS",
-                         "the daemon stopped while the job ran, " + std::to_string(job.attempt()) +
-                             " times; max_attempts is " + std::to_string(max_attempts));
-        end_job(job, v1::Job::FAILED, job.failure().message(), events);
-      } else {
-        job.set_state(v1::Job::QUEUED);
-        events.push_back(state_change(
-            v1::Job::QUEUED, job.attempt(),
-            "re-queued: the daemon stopped during attempt " + std::to_string(job.attempt()) +
-                (job.checkpoint_step() > 0 ? "; resumes from the checkpoint at step " +
-                                                 std::to_string(job.checkpoint_step())
-                                           : "")));
-      }
-      return Status{};
+  auto running = store_.in_state(v1::Job::RUNNING);
+  if (!running.ok()) return running.status();
+  const int max_attempts = int(config_.max_attempts());
+  for (const v1::Job& interrupted : running.value()) {
+    auto recovered = apply(interrupted.job_id(), [&](const v1::Job& job) {
+      return job_state::recover(job, max_attempts, now_timestamp());
     });
     if (!recovered.ok()) return recovered.status();
     spdlog::info("job {}: RUNNING -> {} after a restart (attempt {})", interrupted.job_id(),
-                 v1::Job::State_Name(recovered->state()), recovered->attempt());
-    if (is_terminal(recovered->state())) remove_checkpoint(paths_, interrupted.job_id());
+                 v1::Job::State_Name(recovered->job.state()), recovered->job.attempt());
+    if (recovered->actions.remove_checkpoint) remove_checkpoint(paths_, interrupted.job_id());
   }
   // A result is complete only under its final name; a `.partial` file is what
   // a worker left when it was killed.
@@ -156,7 +123,12 @@ bool Scheduler::start_next() {
     std::lock_guard lock(mutex_);
     if (stopping_ || running_.size() >= config_.concurrency()) return false;
   }
-  const std::optional<v1::Job> next = store_.next_queued();
+  const auto queued = store_.next_queued();
+  if (!queued.ok()) {
+    spdlog::error("cannot read the queue: {}", queued.status().to_string());
+    return false;
+  }
+  const std::optional<v1::Job>& next = queued.value();
   if (!next) return false;
   const std::string id = next->job_id();
   const fs::path checkpoint = paths_.checkpoint(id);
@@ -166,21 +138,23 @@ bool Scheduler::start_next() {
   // Holding job_mutex_ from the state check to the worker's entry in
   // running_, so that a cancel sees either a QUEUED job or a running worker.
   std::lock_guard job_lock(job_mutex_);
-  std::optional<v1::Job> job = store_.get(id);
-  if (!job || job->state() != v1::Job::QUEUED) return true;
-  const std::optional<v1::Scenario> scenario = store_.scenario(id);
-  job->set_attempt(job->attempt() + 1);
-  job->set_state(v1::Job::RUNNING);
-  *job->mutable_start_time() = now_timestamp();
-  *job->mutable_update_time() = job->start_time();
-  std::string message = "attempt " + std::to_string(job->attempt());
-  if (resume)
-    message += ", resuming from the checkpoint at step " + std::to_string(job->checkpoint_step());
-  std::vector<v1::JobEvent> events{state_change(v1::Job::RUNNING, job->attempt(), message)};
+  auto found = store_.get(id);
+  auto stored_scenario = store_.scenario(id);
+  if (!found.ok() || !stored_scenario.ok()) {
+    spdlog::error("job {}: cannot read it to start it: {}", id,
+                  (found.ok() ? stored_scenario.status() : found.status()).to_string());
+    return false;
+  }
+  const std::optional<v1::Job>& job = found.value();
+  if (!job) return true;  // deleted meanwhile
+  auto started = job_state::start(*job, resume, now_timestamp());
+  if (!started.ok()) return true;  // cancelled meanwhile
+  job_state::Transition& t = started.value();
+  const std::optional<v1::Scenario>& scenario = stored_scenario.value();
 
   v1::WorkerStart start;
   start.set_job_id(id);
-  start.set_attempt(job->attempt());
+  start.set_attempt(t.job.attempt());
   if (scenario) *start.mutable_scenario() = *scenario;
   start.set_result_path(paths_.result(id).string());
   start.set_threads(config_.worker_threads());
@@ -199,24 +173,26 @@ bool Scheduler::start_next() {
                                                           "the job's scenario is missing from the "
                                                           "database",
                                                           "INTERNAL"));
+  const std::string message = t.events.front().state_change().message();
   if (!worker.ok()) {
-    *job->mutable_failure() = failure_from(worker.status());
-    end_job(*job, v1::Job::FAILED, job->failure().message(), events);
-    spdlog::error("job {}: QUEUED -> FAILED: {}", id, job->failure().message());
+    job_state::Transition failed = job_state::spawn_failed(t.job, worker.status(), now_timestamp());
+    failed.events.insert(failed.events.begin(), t.events.begin(), t.events.end());
+    t = std::move(failed);
+    spdlog::error("job {}: QUEUED -> FAILED: {}", id, t.job.failure().message());
   } else {
     spdlog::info("job {}: QUEUED -> RUNNING ({}, worker pid {})", id, message,
                  worker.value()->pid());
   }
-  auto published = log_.publish(id, std::move(events), &*job);
-  if (!published.ok()) {
-    spdlog::error("job {}: cannot record its start: {}", id, published.status().to_string());
+  auto stored = store(id, t);
+  if (!stored.ok()) {
+    spdlog::error("job {}: cannot record its start: {}", id, stored.status().to_string());
     return false;
   }
   if (worker.ok()) {
     std::lock_guard lock(mutex_);
     Running& r = running_[id];
     r.worker = std::move(worker).value();
-    r.thread = std::thread(&Scheduler::supervise, this, id, job->attempt(), std::ref(*r.worker));
+    r.thread = std::thread(&Scheduler::supervise, this, id, t.job.attempt(), std::ref(*r.worker));
   }
   return true;
 }
@@ -231,11 +207,9 @@ void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker
     if (batch.empty() && !progress && !checkpoint_step) return;
     Status stored;
     if (progress || checkpoint_step) {
-      stored = update(job_id, [&](v1::Job& job, auto& events) {
-                 if (progress) *job.mutable_progress() = *progress;
-                 if (checkpoint_step) job.set_checkpoint_step(*checkpoint_step);
-                 events = std::move(batch);
-                 return Status{};
+      stored = apply(job_id, [&](const v1::Job& job) -> Result<job_state::Transition> {
+                 return job_state::progress(job, progress, checkpoint_step, std::move(batch),
+                                            now_timestamp());
                }).status();
     } else {
       stored = log_.publish(job_id, std::move(batch)).status();
@@ -319,49 +293,19 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
       result->set_max_relative_residual(outcome->max_relative_residual());
     }
   }
-  const auto memory_limit = config_.worker_memory_limit_bytes();
-  auto finished = update(job_id, [&](v1::Job& job, auto& events) {
-    if (job.state() != v1::Job::RUNNING) return Status{};  // deleted or already settled
-    if (stopping && !job.cancel_requested()) {
-      job.set_state(v1::Job::QUEUED);
-      events.push_back(
-          state_change(v1::Job::QUEUED, job.attempt(), "re-queued: the daemon is shutting down"));
-      return Status{};
-    }
-    if (outcome && outcome->state() == v1::Job::SUCCEEDED && result) {
-      *job.mutable_result() = *result;
-      end_job(job, v1::Job::SUCCEEDED, "finished", events);
-    } else if (outcome && outcome->state() == v1::Job::SUCCEEDED) {
-      *job.mutable_failure() = result_failure;
-      end_job(job, v1::Job::FAILED, result_failure.message(), events);
-    } else if (outcome && outcome->state() == v1::Job::FAILED) {
-      *job.mutable_failure() = outcome->failure();
-      end_job(job, v1::Job::FAILED, outcome->failure().message(), events);
-    } else if (outcome || job.cancel_requested()) {
-      end_job(job, v1::Job::CANCELLED, "cancelled", events);
-    } else {
-      std::string message = "the worker process " + exit.describe() + " before it finished";
-      if (exit.signal == SIGKILL) {
-        message += " (SIGKILL comes from an operator or the kernel's out-of-memory killer)";
-      }
-      if (!exit.stderr_tail.empty()) message += ": " + exit.stderr_tail;
-      if (memory_limit > 0) {
-        message += "; its memory limit was " + std::to_string(memory_limit) +
-                   " bytes (worker_memory_limit_bytes)";
-      }
-      *job.mutable_failure() = make_failure("WORKER_CRASHED", message);
-      end_job(job, v1::Job::FAILED, message, events);
-    }
-    return Status{};
+  job_state::WorkerEnd end{outcome, result, result_failure, exit,
+                          config_.worker_memory_limit_bytes(), stopping};
+  auto finished = apply(job_id, [&](const v1::Job& job) -> Result<job_state::Transition> {
+    return job_state::worker_ended(job, end, now_timestamp());
   });
+  remove_quietly(paths_.worker_log(job_id));
   if (!finished.ok()) {
     spdlog::warn("job {}: worker ended ({}), job not updated: {}", job_id, exit.describe(),
                  finished.status().message());
     return;
   }
-  const v1::Job& job = finished.value();
-  remove_quietly(paths_.worker_log(job_id));
-  if (is_terminal(job.state())) {
+  const v1::Job& job = finished->job;
+  if (finished->actions.remove_checkpoint) {
     remove_checkpoint(paths_, job_id);
     metrics_.job_finished(job.state(), seconds_between(job.start_time(), job.end_time()));
   }
@@ -375,23 +319,11 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
 }
 
 Result<v1::Job> Scheduler::cancel(const std::string& job_id) {
-  bool signal_worker = false;
-  auto cancelled = update(job_id, [&](v1::Job& job, auto& events) {
-    if (is_terminal(job.state())) {
-      return Status(StatusCode::kFailedPrecondition,
-                    "job " + job_id + " is already " + v1::Job::State_Name(job.state()),
-                    "JOB_ALREADY_ENDED");
-    }
-    job.set_cancel_requested(true);
-    if (job.state() == v1::Job::QUEUED) {
-      end_job(job, v1::Job::CANCELLED, "cancelled while queued", events);
-    } else {
-      signal_worker = true;
-    }
-    return Status{};
+  auto cancelled = apply(job_id, [&](const v1::Job& job) {
+    return job_state::cancel(job, now_timestamp());
   });
-  if (!cancelled.ok()) return cancelled;
-  if (signal_worker) {
+  if (!cancelled.ok()) return cancelled.status();
+  if (cancelled->actions.signal_worker) {
     std::lock_guard lock(mutex_);
     auto it = running_.find(job_id);
     if (it != running_.end() && !it->second.finished) {
@@ -402,11 +334,13 @@ Result<v1::Job> Scheduler::cancel(const std::string& job_id) {
   } else {
     spdlog::info("job {}: QUEUED -> CANCELLED", job_id);
   }
-  return cancelled;
+  return std::move(cancelled).value().job;
 }
 
 Status Scheduler::remove(const std::string& job_id) {
-  const std::optional<v1::Job> job = store_.get(job_id);
+  const auto found = store_.get(job_id);
+  if (!found.ok()) return found.status();
+  const std::optional<v1::Job>& job = found.value();
   if (!job) return {StatusCode::kNotFound, "no job " + job_id, "JOB_NOT_FOUND"};
   if (!is_terminal(job->state())) {
     auto cancelled = cancel(job_id);
@@ -445,7 +379,12 @@ void Scheduler::shutdown() {
 }
 
 void Scheduler::refresh_metrics() {
-  metrics_.set_jobs_by_state(store_.count_by_state());
+  auto counts = store_.count_by_state();
+  if (counts.ok()) {
+    metrics_.set_jobs_by_state(counts.value());
+  } else {
+    spdlog::error("metrics: {}", counts.status().to_string());
+  }
   std::lock_guard lock(mutex_);
   double steps = 0, bars = 0;
   for (const auto& [id, r] : running_) {
@@ -458,8 +397,13 @@ void Scheduler::refresh_metrics() {
 void Scheduler::apply_retention() {
   const auto& policy = config_.retention();
   if (policy.max_age_days() <= 0 && policy.max_total_bytes() == 0) return;
+  auto succeeded = store_.in_state(v1::Job::SUCCEEDED);
+  if (!succeeded.ok()) {
+    spdlog::error("retention: {}", succeeded.status().to_string());
+    return;
+  }
   std::vector<v1::Job> kept;
-  for (v1::Job& job : store_.in_state(v1::Job::SUCCEEDED)) {
+  for (v1::Job& job : succeeded.value()) {
     if (!job.result().expired()) kept.push_back(std::move(job));
   }
   std::sort(kept.begin(), kept.end(), [](const v1::Job& a, const v1::Job& b) {
@@ -473,9 +417,8 @@ void Scheduler::apply_retention() {
     const bool too_old = policy.max_age_days() > 0 && age_days > policy.max_age_days();
     const bool too_much = policy.max_total_bytes() > 0 && total > policy.max_total_bytes();
     if (!too_old && !too_much) continue;
-    auto expired = update(job.job_id(), [](v1::Job& j, auto&) {
-      j.mutable_result()->set_expired(true);
-      return Status{};
+    auto expired = apply(job.job_id(), [](const v1::Job& j) -> Result<job_state::Transition> {
+      return job_state::expire_result(j, now_timestamp());
     });
     if (!expired.ok()) continue;
     remove_result(paths_, job.job_id());

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "event_log.hpp"
+#include "job_state.hpp"
 #include "job_store.hpp"
 #include "ldem/v1/daemon_config.pb.h"
 #include "metrics.hpp"
@@ -55,12 +56,13 @@ class Scheduler {
   /// A job was queued: look at the queue now.
   void wake();
 
-  /// Reads the job, lets `change` modify it and add events, then publishes
-  /// the events with the new record in one transaction: every change of a
-  /// job record goes through here. A non-ok Status from `change` leaves the
-  /// job as it was and is returned.
-  using Change = std::function<Status(v1::Job&, std::vector<v1::JobEvent>&)>;
-  Result<v1::Job> update(const std::string& job_id, const Change& change);
+  /// Reads the job, applies `step` (a transition of job_state.hpp) and
+  /// publishes its events with the new record in one transaction: every
+  /// change of a job record goes through here. A non-ok Status from `step`
+  /// leaves the job as it was and is returned; a step that changes nothing
+  /// stores nothing.
+  using Step = std::function<Result<job_state::Transition>(const v1::Job&)>;
+  Result<job_state::Transition> apply(const std::string& job_id, const Step& step);
 
   /// AIP-151 cancel: QUEUED becomes CANCELLED now; RUNNING is signalled
   /// (SIGTERM, SIGKILL after 5 s) and becomes CANCELLED when its worker stops.
@@ -89,6 +91,8 @@ class Scheduler {
   void supervise(std::string job_id, int attempt, WorkerProcess& worker);
   void finish(const std::string& job_id, const std::optional<v1::WorkerOutcome>& outcome,
               const WorkerExit& exit);
+  // Publishes `t`'s events with its job record (job_mutex_ held by the caller).
+  Result<v1::Job> store(const std::string& job_id, job_state::Transition& t);
   void refresh_metrics();
   void apply_retention();
 

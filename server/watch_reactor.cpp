@@ -3,8 +3,11 @@
 // batch at a time, and sleeps on the log when it has caught up. Nothing is
 // queued per watcher beyond its batch, so any number of watchers cost the
 // solver nothing and a slow one holds up no one.
+#include <spdlog/spdlog.h>
+
 #include <mutex>
 
+#include "status_mapping.hpp"
 #include "stream_reactors.hpp"
 
 namespace ldem::server {
@@ -75,39 +78,71 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::JobEvent> {
     if (!writing_) advance();
   }
 
-  // mutex_ held. Starts the next write, finishes the stream, or waits on the log.
+  // mutex_ held. Starts the next write, finishes the stream, or waits on the
+  // log. The stream ends OK only after the Outcome (or when it began past the
+  // end of a finished job's log); anything it cannot read ends it with an
+  // error status, so a client never takes a short stream for a whole one.
   void advance() {
     for (;;) {
       if (finished_) return;
       if (cancelled_) return finish(grpc::Status::CANCELLED);
       if (sent_outcome_) return finish(grpc::Status::OK);
       if (batch_.empty()) {
-        batch_ = log_.read(job_id_, next_, kBatch);
+        auto read = log_.read(job_id_, next_, kBatch);
+        if (!read.ok()) return fail(read.status());
+        batch_ = std::move(read).value();
         batch_index_ = 0;
       }
       if (batch_index_ < batch_.size()) {
         current_ = std::move(batch_[batch_index_++]);
         if (batch_index_ == batch_.size()) batch_.clear();
+        if (current_.sequence() != next_) {
+          return fail(Status(StatusCode::kInternal,
+                             "the log of job " + job_id_ + " skips from sequence " +
+                                 std::to_string(next_) + " to " +
+                                 std::to_string(current_.sequence()),
+                             "EVENT_GAP"));
+        }
         next_ = current_.sequence() + 1;
         sent_outcome_ = current_.has_outcome();
         writing_ = true;
         StartWrite(&current_);
         return;
       }
-      const std::optional<v1::Job> job = store_.get(job_id_);
-      if (!job)
+      auto job = store_.get(job_id_);
+      if (!job.ok()) return fail(job.status());
+      if (!job.value())
         return finish(grpc::Status(grpc::StatusCode::NOT_FOUND, "job " + job_id_ + " was deleted"));
       // A finished job's events are all in the database, committed with its
       // final state; the log's tail can lag that commit for a moment, so the
       // rest (the outcome at least) is read from the database.
-      if (is_terminal(job->state())) {
-        batch_ = store_.events(job_id_, next_, kBatch);
-        batch_index_ = 0;
-        if (!batch_.empty()) continue;
-        return finish(grpc::Status::OK);
+      if (is_terminal(job.value()->state())) {
+        auto rest = store_.events(job_id_, next_, kBatch);
+        if (!rest.ok()) return fail(rest.status());
+        if (!rest.value().empty()) {
+          batch_ = std::move(rest).value();
+          batch_index_ = 0;
+          continue;
+        }
+        auto last = store_.last_sequence(job_id_);
+        if (!last.ok()) return fail(last.status());
+        if (next_ > last.value()) return finish(grpc::Status::OK);  // began past the end
+        return fail(Status(StatusCode::kUnavailable,
+                           "the log of job " + job_id_ + " read back short at sequence " +
+                               std::to_string(next_) + "; reconnect from there",
+                           "EVENT_LOG_SHORT"));
       }
-      if (log_.wait(job_id_, next_, waker_)) return;
+      auto waiting = log_.wait(job_id_, next_, waker_);
+      if (!waiting.ok()) return fail(waiting.status());
+      if (waiting.value()) return;
     }
+  }
+
+  // Ends the stream with `why`, logged: a watcher that resumes from its last
+  // sequence misses nothing.
+  void fail(const Status& why) {
+    spdlog::error("WatchJob {} ended at sequence {}: {}", job_id_, next_, why.to_string());
+    finish(grpc::Status(to_grpc_code(why.code()), why.message()));
   }
 
   void finish(const grpc::Status& status) {

@@ -13,6 +13,10 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::chrono::milliseconds kFirstDelay{250};
 constexpr std::chrono::milliseconds kLongestDelay{5000};
+// Streams in a row that skipped events before the follower gives up: a
+// daemon that keeps sending a log with a hole has lost events, and saying so
+// beats showing an incomplete history.
+constexpr int kMaxGaps = 5;
 
 bool transient(grpc::StatusCode code) {
   // UNAVAILABLE: the daemon is down or restarting, or the connection broke.
@@ -43,6 +47,7 @@ FollowResult follow_job(Connection& connection, const std::string& job_id, JobEv
   // When the connection was lost; unset (min) while it is up.
   Clock::time_point lost_since = Clock::time_point::min();
   std::chrono::milliseconds delay = kFirstDelay;
+  int gaps = 0;
   for (;;) {
     auto context = connection.stream_context();
     v1::WatchJobRequest request;
@@ -51,7 +56,9 @@ FollowResult follow_job(Connection& connection, const std::string& job_id, JobEv
     auto reader = connection.jobs().WatchJob(context.get(), request);
     v1::JobEvent event;
     bool announced = lost_since == Clock::time_point::min();
+    std::optional<std::uint64_t> skipped_to;  // set when the stream jumped past `next`
     while (reader->Read(&event)) {
+      if (skipped_to) continue;  // cancelled: drain what is in flight
       if (!announced) {
         sink.on_reconnected(next);
         announced = true;
@@ -59,6 +66,12 @@ FollowResult follow_job(Connection& connection, const std::string& job_id, JobEv
       lost_since = Clock::time_point::min();
       delay = kFirstDelay;
       if (event.sequence() < next) continue;  // already seen before a reconnect
+      if (event.sequence() > next) {
+        skipped_to = event.sequence();
+        context->TryCancel();
+        continue;
+      }
+      gaps = 0;
       next = event.sequence() + 1;
       result.last_sequence = event.sequence();
       sink.on_event(event);
@@ -67,7 +80,18 @@ FollowResult follow_job(Connection& connection, const std::string& job_id, JobEv
     const grpc::Status status = reader->Finish();
     if (result.outcome) return result;
     RemoteError why = connection.explain(status, *context);
-    if (status.ok()) {
+    if (skipped_to) {
+      why.code = "DATA_LOSS";
+      why.exit_code = kExitError;
+      why.message = "the event stream of job " + job_id + " skipped from sequence " +
+                    std::to_string(next) + " to " + std::to_string(*skipped_to);
+      if (++gaps >= kMaxGaps) {
+        why.message += ", " + std::to_string(gaps) + " times in a row; the daemon has lost events";
+        result.error = why;
+        return result;
+      }
+      why.message += "; reconnecting from " + std::to_string(next);
+    } else if (status.ok()) {
       why.code = "UNAVAILABLE";
       why.exit_code = kExitUnreachable;
       why.message = "the stream from " + connection.describe_server() + " ended before the job did";

@@ -42,8 +42,10 @@ struct FollowResult {
 /// once (exit 4) when there is none; later, transient failures (UNAVAILABLE,
 /// a stream that ends without an Outcome) are retried for `retry_for`: each
 /// try waits for the connection up to 0.25 s doubling to 5 s, and goes on as
-/// soon as the daemon is back. Other errors (NOT_FOUND,
-/// UNAUTHENTICATED, ...) end it at once.
+/// soon as the daemon is back. A stream whose sequence skips ahead is
+/// dropped and resumed from the missing event; five such streams in a row end
+/// it with a DATA_LOSS error. Other errors (NOT_FOUND, UNAUTHENTICATED, ...)
+/// end it at once.
 FollowResult follow_job(Connection& connection, const std::string& job_id, JobEventSink& sink,
                         const FollowOptions& options);
 

@@ -16,7 +16,7 @@ fs::path result_of(const Daemon& daemon, const std::string& job_id) {
 
 // Waits until the job has written a checkpoint and run past it.
 std::uint64_t wait_for_checkpoint(v1::JobService::Stub& stub, const std::string& id) {
-  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  const auto deadline = std::chrono::steady_clock::now() + scaled(120s);
   while (std::chrono::steady_clock::now() < deadline) {
     auto job = get_job(stub, id);
     if (job && job->checkpoint_step() > 0 && job->progress().step() > job->checkpoint_step()) {
@@ -121,6 +121,8 @@ TEST(CrashRecovery, SigtermStopsCleanlyAndTheRunningJobContinuesAfterTheRestart)
   const v1::Job done = wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED);
   EXPECT_EQ(done.attempt(), 2);
   const Watched w = watch(*stub, job.job_id());
+  ASSERT_TRUE(w.status.ok()) << w.status.error_code() << " " << w.status.error_message();
+  ASSERT_FALSE(w.events.empty());
   bool shutdown_requeue = false;
   for (const auto& e : w.events) {
     if (e.has_state_change() && e.state_change().state() == v1::Job::QUEUED &&

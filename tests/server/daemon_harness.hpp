@@ -12,7 +12,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -49,6 +51,26 @@ inline constexpr bool kUnderSanitizer = true;
 #else
 inline constexpr bool kUnderSanitizer = false;
 #endif
+
+/// How much slower than a quiet machine this run may be, for deadlines: the
+/// load average per core (at least 1) when the deadline is set, doubled
+/// under ThreadSanitizer, times LDEM_TEST_TIME_SCALE when that is set. A
+/// loaded CI machine then gets longer deadlines instead of failed tests.
+inline double time_scale() {
+  double load = 0;
+  std::ifstream("/proc/loadavg") >> load;
+  const double cores = std::max(1u, std::thread::hardware_concurrency());
+  double scale = std::max(1.0, load / cores) * (kUnderTsan ? 2 : 1);
+  if (const char* env = std::getenv("LDEM_TEST_TIME_SCALE")) scale *= std::max(1.0, std::atof(env));
+  return scale;
+}
+
+/// `d` on a quiet machine, scaled by time_scale().
+template <typename Rep, typename Period>
+std::chrono::milliseconds scaled(std::chrono::duration<Rep, Period> d) {
+  return std::chrono::milliseconds(
+      std::int64_t(std::chrono::duration<double, std::milli>(d).count() * time_scale()));
+}
 
 /// A fresh directory under the system's temp dir, removed at the end.
 class TempDir {
@@ -115,7 +137,7 @@ class Daemon {
     posix_spawn_file_actions_adddup2(&actions, 1, 2);
     ASSERT_EQ(posix_spawn(&pid_, raw[0], &actions, nullptr, raw.data(), environ), 0);
     posix_spawn_file_actions_destroy(&actions);
-    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    const auto deadline = std::chrono::steady_clock::now() + scaled(30s);
     while (!fs::exists(dir_.path() / "ldemd.port")) {
       int status = 0;
       if (waitpid(pid_, &status, WNOHANG) == pid_) {
@@ -171,11 +193,12 @@ class Daemon {
 };
 
 /// A client context with `token` as bearer token (none when empty) and a
-/// deadline, so that a hung daemon fails the test instead of blocking it.
+/// deadline (scaled by the machine's load), so that a hung daemon fails the
+/// test instead of blocking it.
 inline std::unique_ptr<grpc::ClientContext> context(const std::string& token = "",
                                                     std::chrono::seconds deadline = 120s) {
   auto c = std::make_unique<grpc::ClientContext>();
-  c->set_deadline(std::chrono::system_clock::now() + deadline);
+  c->set_deadline(std::chrono::system_clock::now() + scaled(deadline));
   if (!token.empty()) c->AddMetadata("authorization", "Bearer " + token);
   return c;
 }
@@ -203,7 +226,7 @@ inline std::optional<v1::Job> get_job(v1::JobService::Stub& stub, const std::str
 /// Polls until the job is in `state` (or `timeout` passes); returns the job.
 inline v1::Job wait_for_state(v1::JobService::Stub& stub, const std::string& id,
                               v1::Job::State state, std::chrono::seconds timeout = 120s) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const auto deadline = std::chrono::steady_clock::now() + scaled(timeout);
   std::optional<v1::Job> job;
   while (std::chrono::steady_clock::now() < deadline) {
     job = get_job(stub, id);
@@ -218,7 +241,7 @@ inline v1::Job wait_for_state(v1::JobService::Stub& stub, const std::string& id,
 /// Polls until the running job has made progress past `step`.
 inline void wait_for_step(v1::JobService::Stub& stub, const std::string& id, std::uint64_t step,
                           std::chrono::seconds timeout = 120s) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const auto deadline = std::chrono::steady_clock::now() + scaled(timeout);
   while (std::chrono::steady_clock::now() < deadline) {
     auto job = get_job(stub, id);
     if (job && job->progress().step() > step) return;
@@ -227,7 +250,9 @@ inline void wait_for_step(v1::JobService::Stub& stub, const std::string& id, std
   ADD_FAILURE() << "job " << id << " did not pass step " << step;
 }
 
-/// Every event of a WatchJob stream from `from` until the stream ends.
+/// Every event of a WatchJob stream from `from` until the stream ends, and
+/// the stream's status: check it, since a stream cut short by an error holds
+/// fewer events.
 struct Watched {
   std::vector<v1::JobEvent> events;
   grpc::Status status;

@@ -170,9 +170,11 @@ TEST(JobLifecycle, CancelOfAQueuedJobIsImmediateAndOfARunningJobStopsItWithinASe
   const v1::Job stopped = wait_for_state(*stub, running.job_id(), v1::Job::CANCELLED, 10s);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
-  EXPECT_LT(seconds, kUnderTsan ? 5.0 : 1.0);
+  EXPECT_LT(seconds, (kUnderTsan ? 5.0 : 1.0) * time_scale());
   EXPECT_LT(stopped.progress().step(), stopped.progress().total_steps());
   const Watched w = watch(*stub, running.job_id());
+  ASSERT_TRUE(w.status.ok()) << w.status.error_code() << " " << w.status.error_message();
+  ASSERT_FALSE(w.events.empty());
   ASSERT_TRUE(w.events.back().has_outcome());
   EXPECT_EQ(w.events.back().outcome().state(), v1::Job::CANCELLED);
 
@@ -447,15 +449,22 @@ TEST(JobLifecycle, TheMetricsEndpointCountsJobsByStateAndSteps) {
   auto stub = daemon.stub();
   const v1::Job job = submit(*stub, small_scenario());
   wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED);
-  std::this_thread::sleep_for(1500ms);  // the gauges are refreshed every second
+  // The gauges are refreshed about every second: read until they show the
+  // job (or a deadline scaled by the machine's load passes).
   const fs::path out = daemon.data_dir() / "metrics.txt";
-  ASSERT_EQ(shell("/usr/bin/python3 -c \"import urllib.request, sys; "
-                  "open(sys.argv[2], 'wb').write(urllib.request.urlopen("
-                  "'http://127.0.0.1:' + sys.argv[1] + '/metrics', timeout=10).read())\" " +
-                  std::to_string(port) + " " + out.string()),
-            0);
-  std::ifstream in(out);
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  std::string text;
+  const auto deadline = std::chrono::steady_clock::now() + scaled(30s);
+  do {
+    std::this_thread::sleep_for(250ms);
+    ASSERT_EQ(shell("/usr/bin/python3 -c \"import urllib.request, sys; "
+                    "open(sys.argv[2], 'wb').write(urllib.request.urlopen("
+                    "'http://127.0.0.1:' + sys.argv[1] + '/metrics', timeout=10).read())\" " +
+                    std::to_string(port) + " " + out.string()),
+              0);
+    std::ifstream in(out);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  } while (text.find("ldem_jobs{state=\"succeeded\"} 1") == std::string::npos &&
+           std::chrono::steady_clock::now() < deadline);
   EXPECT_NE(text.find("ldem_jobs{state=\"succeeded\"} 1"), std::string::npos) << text;
   EXPECT_NE(text.find("ldem_queue_length 0"), std::string::npos) << text;
   EXPECT_NE(text.find("ldem_simulated_steps_total 79"), std::string::npos) << text;

@@ -49,13 +49,13 @@ TEST_F(Store, TheNextJobIsTheHighestPriorityThenTheOldest) {
   add("b", 5);
   add("c", 5);
   add("d", -1);
-  EXPECT_EQ(store_->next_queued()->job_id(), "b");
-  v1::Job b = *store_->get("b");
+  EXPECT_EQ(store_->next_queued().value()->job_id(), "b");
+  v1::Job b = *store_->get("b").value();
   b.set_state(v1::Job::RUNNING);
   ASSERT_TRUE(store_->commit("b", &b, {}).ok());
-  EXPECT_EQ(store_->next_queued()->job_id(), "c");
-  EXPECT_EQ(store_->count_queued(""), 3u);
-  EXPECT_EQ(store_->count_by_state()[v1::Job::RUNNING], 1u);
+  EXPECT_EQ(store_->next_queued().value()->job_id(), "c");
+  EXPECT_EQ(store_->count_queued("").value(), 3u);
+  EXPECT_EQ(store_->count_by_state().value()[v1::Job::RUNNING], 1u);
 }
 
 TEST_F(Store, ARequestIdIsUniquePerOwner) {
@@ -68,10 +68,10 @@ TEST_F(Store, ARequestIdIsUniquePerOwner) {
   ASSERT_TRUE(inserted.ok());
   EXPECT_FALSE(inserted->created);
   EXPECT_EQ(inserted->job.job_id(), "first");
-  EXPECT_EQ(store_->find_by_request("alice", "r1")->job_id(), "first");
-  EXPECT_FALSE(store_->find_by_request("bob", "r1"));
+  EXPECT_EQ(store_->find_by_request("alice", "r1").value()->job_id(), "first");
+  EXPECT_FALSE(store_->find_by_request("bob", "r1").value());
   add("bobs", 0, "bob", "r1");
-  EXPECT_EQ(store_->find_by_request("bob", "r1")->job_id(), "bobs");
+  EXPECT_EQ(store_->find_by_request("bob", "r1").value()->job_id(), "bobs");
 }
 
 TEST_F(Store, ItSurvivesReopeningWithEverythingCommitted) {
@@ -79,7 +79,7 @@ TEST_F(Store, ItSurvivesReopeningWithEverythingCommitted) {
   store_.reset();
   auto reopened = JobStore::open(dir_ / "jobs.sqlite3");
   ASSERT_TRUE(reopened.ok());
-  EXPECT_TRUE(reopened.value()->get("kept"));
+  EXPECT_TRUE(reopened.value()->get("kept").value());
 }
 
 // "w<i>", built by appending (GCC 12 warns falsely on "w" + std::to_string(i)).
@@ -97,17 +97,17 @@ TEST_F(Store, TheEventLogNumbersEventsAndServesThemFromMemoryAndFromTheDatabase)
     e.set_warning(warning_text(i));
     ASSERT_TRUE(log.publish("job", {e}).ok());
   }
-  EXPECT_EQ(store_->last_sequence("job"), 10u);
-  const auto all = log.read("job", 1, 100);  // older than memory: from the database
+  EXPECT_EQ(store_->last_sequence("job").value(), 10u);
+  const auto all = log.read("job", 1, 100).value();  // older than memory: from the database
   ASSERT_EQ(all.size(), 10u);
   for (int i = 0; i < 10; ++i) {
     EXPECT_EQ(all[i].sequence(), std::uint64_t(i + 1));
     EXPECT_EQ(all[i].warning(), warning_text(i));
   }
-  const auto recent = log.read("job", 8, 100);  // in memory
+  const auto recent = log.read("job", 8, 100).value();  // in memory
   ASSERT_EQ(recent.size(), 3u);
   EXPECT_EQ(recent[0].sequence(), 8u);
-  EXPECT_TRUE(log.read("job", 11, 100).empty());
+  EXPECT_TRUE(log.read("job", 11, 100).value().empty());
 }
 
 TEST_F(Store, AWaiterIsWokenByTheNextEventAndNotBefore) {
@@ -118,14 +118,14 @@ TEST_F(Store, AWaiterIsWokenByTheNextEventAndNotBefore) {
     void wake() override { ++wakes; }
   };
   auto waiter = std::make_shared<Counter>();
-  EXPECT_TRUE(log.wait("job", 1, waiter));
+  EXPECT_TRUE(log.wait("job", 1, waiter).value());
   EXPECT_EQ(waiter->wakes, 0);
   v1::JobEvent e;
   e.set_warning("x");
   ASSERT_TRUE(log.publish("job", {e}).ok());
   EXPECT_EQ(waiter->wakes, 1);
-  EXPECT_FALSE(log.wait("job", 1, waiter));  // already there: read instead
-  EXPECT_TRUE(log.wait("job", 2, waiter));
+  EXPECT_FALSE(log.wait("job", 1, waiter).value());  // already there: read instead
+  EXPECT_TRUE(log.wait("job", 2, waiter).value());
   log.forget("job");  // deleted: waiters are woken to find out
   EXPECT_EQ(waiter->wakes, 2);
 }

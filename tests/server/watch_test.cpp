@@ -76,10 +76,12 @@ TEST(Watch, AWatcherThatDisconnectsAndResumesFromSequenceMissesNothing) {
   ASSERT_TRUE(rest.status.ok());
   received.insert(received.end(), rest.events.begin(), rest.events.end());
   const Watched reference = watch(*stub, job.job_id());
+  ASSERT_TRUE(reference.status.ok()) << reference.status.error_message();
   EXPECT_TRUE(same_events(received, reference.events))
       << received.size() << " events vs " << reference.events.size();
   // from_sequence in the middle of the stored log starts exactly there.
   const Watched tail = watch(*stub, job.job_id(), 7);
+  ASSERT_TRUE(tail.status.ok()) << tail.status.error_code() << " " << tail.status.error_message();
   ASSERT_FALSE(tail.events.empty());
   EXPECT_EQ(tail.events.front().sequence(), 7u);
   EXPECT_EQ(tail.events.size(), reference.events.size() - 6);

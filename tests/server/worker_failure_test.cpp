@@ -43,6 +43,8 @@ TEST(WorkerFailure, AWorkerKilledWithSigkillFailsOnlyItsJobWithTheReason) {
   EXPECT_NE(failed.failure().message().find("killed by signal 9"), std::string::npos)
       << failed.failure().message();
   const Watched w = watch(*stub, victim.job_id());
+  ASSERT_TRUE(w.status.ok()) << w.status.error_code() << " " << w.status.error_message();
+  ASSERT_FALSE(w.events.empty());
   ASSERT_TRUE(w.events.back().has_outcome());
   EXPECT_EQ(w.events.back().outcome().failure().reason(), "WORKER_CRASHED");
   // The other job and new ones carry on.

@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: Apache-2.0
+// The job lifecycle's transitions, table-driven: each row is a job in some
+// state, one input, and the state, events and actions that must follow. No
+// daemon, database or process: the whole table runs in milliseconds.
+#include "job_state.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <functional>
+
+namespace ldem::server::job_state {
+namespace {
+
+Timestamp at(std::int64_t seconds) {
+  Timestamp t;
+  t.set_seconds(seconds);
+  return t;
+}
+
+v1::Job job_in(v1::Job::State state, int attempt = 0, bool cancel_requested = false) {
+  v1::Job job;
+  job.set_job_id("j");
+  job.set_state(state);
+  job.set_attempt(attempt);
+  job.set_cancel_requested(cancel_requested);
+  job.set_checkpoint_step(40);
+  return job;
+}
+
+v1::WorkerOutcome outcome(v1::Job::State state, const std::string& reason = "") {
+  v1::WorkerOutcome o;
+  o.set_state(state);
+  if (!reason.empty()) o.mutable_failure()->set_reason(reason);
+  return o;
+}
+
+WorkerEnd ended(std::optional<v1::WorkerOutcome> o, bool readable_result = true,
+                bool stopping = false) {
+  WorkerEnd end;
+  end.outcome = std::move(o);
+  if (end.outcome && end.outcome->state() == v1::Job::SUCCEEDED) {
+    if (readable_result) {
+      end.result.emplace().set_size_bytes(1234);
+    } else {
+      end.result_failure.set_reason("IO_ERROR");
+      end.result_failure.set_message("cannot be read");
+    }
+  }
+  end.exit.exit_code = end.outcome ? 0 : -1;
+  end.exit.signal = end.outcome ? 0 : SIGKILL;
+  end.daemon_stopping = stopping;
+  return end;
+}
+
+// One event as a short word, so that a row can spell the expected log.
+std::string word(const v1::JobEvent& e) {
+  if (e.has_outcome()) return "outcome:" + v1::Job::State_Name(e.outcome().state());
+  if (e.has_state_change()) return v1::Job::State_Name(e.state_change().state());
+  if (e.has_warning()) return "warning";
+  return "other";
+}
+
+struct Row {
+  std::string name;
+  v1::Job job;
+  std::function<Result<Transition>(const v1::Job&)> input;
+  // Expected: an error reason, or the state, the events and the actions.
+  std::string error_reason;
+  v1::Job::State state = v1::Job::STATE_UNSPECIFIED;
+  std::vector<std::string> events;
+  Actions actions;
+  int attempt = -1;             // -1: unchanged
+  std::string failure_reason;   // for FAILED
+};
+
+Actions spawn() {
+  Actions a;
+  a.spawn_worker = true;
+  return a;
+}
+Actions signal() {
+  Actions a;
+  a.signal_worker = true;
+  return a;
+}
+Actions ended_actions() {
+  Actions a;
+  a.remove_checkpoint = true;
+  return a;
+}
+
+std::vector<Row> rows() {
+  const Timestamp now = at(100);
+  auto start_with = [now](bool resume) {
+    return [now, resume](const v1::Job& j) { return start(j, resume, now); };
+  };
+  auto cancel_now = [now](const v1::Job& j) { return cancel(j, now); };
+  auto worker = [now](WorkerEnd end) {
+    return [now, end](const v1::Job& j) -> Result<Transition> { return worker_ended(j, end, now); };
+  };
+  auto recover_with = [now](int max_attempts) {
+    return [now, max_attempts](const v1::Job& j) -> Result<Transition> {
+      return recover(j, max_attempts, now);
+    };
+  };
+  using S = v1::Job;
+  return {
+      {"start a queued job", job_in(S::QUEUED, 0), start_with(false), "", S::RUNNING, {"RUNNING"},
+       spawn(), 1},
+      {"start again after a restart", job_in(S::QUEUED, 1), start_with(true), "", S::RUNNING,
+       {"RUNNING"}, spawn(), 2},
+      {"start a running job", job_in(S::RUNNING, 1), start_with(false), "NOT_QUEUED"},
+      {"start a cancelled job", job_in(S::CANCELLED, 0), start_with(false), "NOT_QUEUED"},
+      {"cancel a queued job", job_in(S::QUEUED), cancel_now, "", S::CANCELLED,
+       {"CANCELLED", "outcome:CANCELLED"}, ended_actions()},
+      {"cancel a running job", job_in(S::RUNNING, 1), cancel_now, "", S::RUNNING, {}, signal()},
+      {"cancel a finished job", job_in(S::SUCCEEDED, 1), cancel_now, "JOB_ALREADY_ENDED"},
+      {"cancel a failed job", job_in(S::FAILED, 1), cancel_now, "JOB_ALREADY_ENDED"},
+      {"worker succeeds", job_in(S::RUNNING, 1), worker(ended(outcome(S::SUCCEEDED))), "",
+       S::SUCCEEDED, {"SUCCEEDED", "outcome:SUCCEEDED"}, ended_actions()},
+      {"worker succeeds but its result is unreadable", job_in(S::RUNNING, 1),
+       worker(ended(outcome(S::SUCCEEDED), false)), "", S::FAILED, {"FAILED", "outcome:FAILED"},
+       ended_actions(), -1, "IO_ERROR"},
+      {"worker reports failure", job_in(S::RUNNING, 1),
+       worker(ended(outcome(S::FAILED, "NUMERICAL_INSTABILITY"))), "", S::FAILED,
+       {"FAILED", "outcome:FAILED"}, ended_actions(), -1, "NUMERICAL_INSTABILITY"},
+      {"worker stops after a cancel", job_in(S::RUNNING, 1, true),
+       worker(ended(outcome(S::CANCELLED))), "", S::CANCELLED, {"CANCELLED", "outcome:CANCELLED"},
+       ended_actions()},
+      {"worker killed after a cancel", job_in(S::RUNNING, 1, true), worker(ended(std::nullopt)), "",
+       S::CANCELLED, {"CANCELLED", "outcome:CANCELLED"}, ended_actions()},
+      {"worker crashes", job_in(S::RUNNING, 1), worker(ended(std::nullopt)), "", S::FAILED,
+       {"FAILED", "outcome:FAILED"}, ended_actions(), -1, "WORKER_CRASHED"},
+      {"daemon stops while it runs", job_in(S::RUNNING, 1),
+       worker(ended(std::nullopt, true, /*stopping=*/true)), "", S::QUEUED, {"QUEUED"}, {}, 1},
+      {"daemon stops while a cancelled job winds down", job_in(S::RUNNING, 1, true),
+       worker(ended(outcome(S::CANCELLED), true, /*stopping=*/true)), "", S::CANCELLED,
+       {"CANCELLED", "outcome:CANCELLED"}, ended_actions()},
+      {"worker ends for a job settled meanwhile", job_in(S::CANCELLED, 1),
+       worker(ended(outcome(S::SUCCEEDED))), "", S::CANCELLED, {}, {}},
+      {"recovered after a restart", job_in(S::RUNNING, 1), recover_with(3), "", S::QUEUED,
+       {"QUEUED"}, {}, 1},
+      {"recovered once too often", job_in(S::RUNNING, 3), recover_with(3), "", S::FAILED,
+       {"FAILED", "outcome:FAILED"}, ended_actions(), 3, "TOO_MANY_ATTEMPTS"},
+  };
+}
+
+TEST(JobState, EveryTransitionOfTheTable) {
+  for (const Row& row : rows()) {
+    SCOPED_TRACE(row.name);
+    const auto t = row.input(row.job);
+    if (!row.error_reason.empty()) {
+      ASSERT_FALSE(t.ok());
+      EXPECT_EQ(t.status().reason(), row.error_reason);
+      continue;
+    }
+    ASSERT_TRUE(t.ok()) << t.status().to_string();
+    EXPECT_EQ(t->job.state(), row.state);
+    std::vector<std::string> words;
+    for (const auto& e : t->events) words.push_back(word(e));
+    EXPECT_EQ(words, row.events);
+    EXPECT_EQ(t->actions.spawn_worker, row.actions.spawn_worker);
+    EXPECT_EQ(t->actions.signal_worker, row.actions.signal_worker);
+    EXPECT_EQ(t->actions.remove_checkpoint, row.actions.remove_checkpoint);
+    EXPECT_EQ(t->job.attempt(), row.attempt >= 0 ? row.attempt : row.job.attempt());
+    if (!row.failure_reason.empty()) {
+      EXPECT_EQ(t->job.failure().reason(), row.failure_reason);
+      EXPECT_EQ(t->events.back().outcome().failure().reason(), row.failure_reason);
+    }
+    // Events carry the attempt they belong to; a terminal job has its end time.
+    for (const auto& e : t->events) EXPECT_EQ(e.attempt(), t->job.attempt());
+    if (is_terminal(t->job.state()) && !is_terminal(row.job.state())) {
+      EXPECT_EQ(t->job.end_time().seconds(), 100);
+    }
+  }
+}
+
+TEST(JobState, AStartSaysWhetherItResumesAndFromWhichStep) {
+  const auto fresh = start(job_in(v1::Job::QUEUED), false, at(5));
+  ASSERT_TRUE(fresh.ok());
+  EXPECT_EQ(fresh->events[0].state_change().message(), "attempt 1");
+  EXPECT_EQ(fresh->job.start_time().seconds(), 5);
+  const auto resumed = start(job_in(v1::Job::QUEUED, 1), true, at(5));
+  ASSERT_TRUE(resumed.ok());
+  EXPECT_EQ(resumed->events[0].state_change().message(),
+            "attempt 2, resuming from the checkpoint at step 40");
+}
+
+TEST(JobState, ASucceededOutcomeCarriesTheResultAndACrashSaysHowTheWorkerDied) {
+  const Transition done =
+      worker_ended(job_in(v1::Job::RUNNING, 1), ended(outcome(v1::Job::SUCCEEDED)), at(9));
+  EXPECT_EQ(done.job.result().size_bytes(), 1234u);
+  EXPECT_EQ(done.events.back().outcome().result().size_bytes(), 1234u);
+
+  WorkerEnd crash = ended(std::nullopt);
+  crash.memory_limit_bytes = 1 << 20;
+  crash.exit.stderr_tail = "std::bad_alloc";
+  const Transition crashed = worker_ended(job_in(v1::Job::RUNNING, 1), crash, at(9));
+  const std::string& message = crashed.job.failure().message();
+  EXPECT_NE(message.find("killed by signal 9"), std::string::npos) << message;
+  EXPECT_NE(message.find("out-of-memory killer"), std::string::npos) << message;
+  EXPECT_NE(message.find("std::bad_alloc"), std::string::npos) << message;
+  EXPECT_NE(message.find("1048576 bytes"), std::string::npos) << message;
+}
+
+TEST(JobState, ProgressAndExpiryChangeTheRecordButNotTheState) {
+  v1::Progress p;
+  p.set_step(7);
+  std::vector<v1::JobEvent> events(2);
+  events[0].set_warning("w");
+  const Transition t = progress(job_in(v1::Job::RUNNING, 1), p, 60, events, at(3));
+  EXPECT_EQ(t.job.state(), v1::Job::RUNNING);
+  EXPECT_EQ(t.job.progress().step(), 7u);
+  EXPECT_EQ(t.job.checkpoint_step(), 60u);
+  EXPECT_EQ(t.events.size(), 2u);
+  EXPECT_EQ(t.job.update_time().seconds(), 3);
+  const Transition expired = expire_result(job_in(v1::Job::SUCCEEDED, 1), at(4));
+  EXPECT_TRUE(expired.job.result().expired());
+  EXPECT_TRUE(expired.events.empty());
+}
+
+}  // namespace
+}  // namespace ldem::server::job_state

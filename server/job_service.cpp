@@ -201,9 +201,9 @@ grpc::Status JobServiceImpl::submit(grpc::CallbackServerContext& context,
                          {"estimate", std::to_string(report.memory_estimate_bytes)},
                          {"limit", std::to_string(config_limits.max_memory_bytes())}});
   }
-  const auto queued = store_.count_queued(*owner);
-  if (!queued.ok()) return to_grpc(context, queued.status());
-  if (queued.value() >= config_limits.max_queued_per_owner()) {
+  const auto queued_count = store_.count_queued(*owner);
+  if (!queued_count.ok()) return to_grpc(context, queued_count.status());
+  if (queued_count.value() >= config_limits.max_queued_per_owner()) {
     return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
                         "you have " + std::to_string(config_limits.max_queued_per_owner()) +
                             " jobs queued, this server's limit (limits.max_queued_per_owner)",

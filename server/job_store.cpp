@@ -90,6 +90,7 @@ class Statement {
   }
   /// SQLITE_ROW, SQLITE_DONE or an error code.
   int step() { return stmt_ ? sqlite3_step(stmt_) : SQLITE_ERROR; }
+  sqlite3_stmt* get() { return stmt_; }
   std::int64_t int_at(int i) { return sqlite3_column_int64(stmt_, i); }
   std::string blob_at(int i) {
     const void* data = sqlite3_column_blob(stmt_, i);
@@ -178,6 +179,27 @@ Result<std::uint64_t> one_count(Statement& q, const std::string& what) {
   return count;
 }
 
+// PRAGMA quick_check: a database with a damaged page is refused at start,
+// with the way out, instead of answering "no jobs" later.
+Status check_integrity(sqlite3* db, const std::filesystem::path& file) {
+  Statement check(db, "PRAGMA quick_check");
+  std::string verdict;
+  Status read = check.each_row("the integrity check of " + file.string(), [&] {
+    const unsigned char* text = sqlite3_column_text(check.get(), 0);
+    if (text) verdict = reinterpret_cast<const char*>(text);
+    return false;
+  });
+  if (read.ok() && verdict == "ok") return {};
+  const std::string what = read.ok() ? verdict : read.message();
+  return {StatusCode::kDataLoss,
+          "job database " + file.string() + " is damaged (" + what +
+              "); ldemd will not serve it. Stop ldemd, keep a copy of the data directory, then "
+              "either restore the file from a backup or salvage it with `sqlite3 " +
+              file.string() + " .recover | sqlite3 jobs-recovered.sqlite3` and move the result "
+              "into its place (docs/daemon.md, \"A damaged job database\")",
+          "DATABASE_CORRUPT"};
+}
+
 bool append_events(sqlite3* db, const std::string& job_id,
                    const std::vector<v1::JobEvent>& events) {
   for (const v1::JobEvent& e : events) {
@@ -214,6 +236,7 @@ Result<std::unique_ptr<JobStore>> JobStore::open(const std::filesystem::path& fi
   };
   auto writer = connect(true);
   if (!writer.ok()) return writer.status();
+  if (Status sound = check_integrity(writer.value()->db, file); !sound.ok()) return sound;
   if (!exec(writer.value()->db, kSchema)) {
     return db_error(writer.value()->db, "cannot create the schema in " + file.string());
   }

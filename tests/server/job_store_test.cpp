@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "event_log.hpp"
@@ -80,6 +81,43 @@ TEST_F(Store, ItSurvivesReopeningWithEverythingCommitted) {
   auto reopened = JobStore::open(dir_ / "jobs.sqlite3");
   ASSERT_TRUE(reopened.ok());
   EXPECT_TRUE(reopened.value()->get("kept").value());
+}
+
+// Overwrites page 2 of the closed database, the jobs table's root (page 1
+// holds the schema). The last connection to close checkpoints the WAL into
+// the file, so the file holds every job.
+void damage_jobs_table(const fs::path& file) {
+  std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(4096);
+  const std::string garbage(4096, '\xab');
+  f.write(garbage.data(), std::streamsize(garbage.size()));
+}
+
+TEST_F(Store, ADamagedDatabaseIsRefusedAtOpenWithTheWayOut) {
+  for (const char* id : {"a", "b", "c", "d", "e"}) add(id);
+  store_.reset();
+  damage_jobs_table(dir_ / "jobs.sqlite3");
+  const auto reopened = JobStore::open(dir_ / "jobs.sqlite3");
+  ASSERT_FALSE(reopened.ok());
+  EXPECT_EQ(reopened.status().code(), StatusCode::kDataLoss);
+  EXPECT_EQ(reopened.status().reason(), "DATABASE_CORRUPT");
+  EXPECT_NE(reopened.status().message().find(".recover"), std::string::npos)
+      << reopened.status().message();
+}
+
+TEST_F(Store, APageDamagedWhileServingIsAnErrorNotAnEmptyAnswer) {
+  for (const char* id : {"a", "b", "c", "d", "e"}) add(id);
+  ASSERT_EQ(store_->list(ListQuery{}).value().jobs.size(), 5u);
+  store_.reset();
+  auto reopened = JobStore::open(dir_ / "jobs.sqlite3");
+  ASSERT_TRUE(reopened.ok()) << reopened.status().to_string();
+  store_ = std::move(reopened).value();
+  damage_jobs_table(dir_ / "jobs.sqlite3");  // after the check at open, before any read
+  const auto listed = store_->list(ListQuery{});
+  ASSERT_FALSE(listed.ok()) << "read " << listed.value().jobs.size() << " jobs of a damaged table";
+  EXPECT_EQ(listed.status().code(), StatusCode::kDataLoss) << listed.status().to_string();
+  EXPECT_FALSE(store_->get("c").ok());
+  EXPECT_FALSE(store_->next_queued().ok());
 }
 
 // "w<i>", built by appending (GCC 12 warns falsely on "w" + std::to_string(i)).

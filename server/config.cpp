@@ -4,8 +4,10 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace ldem::server {
 namespace {
@@ -85,6 +87,17 @@ Status check_config(const v1::DaemonConfig& c) {
   }
   if (c.tls().cert_file().empty() != c.tls().key_file().empty()) {
     add("tls", "cert_file and key_file must be given together");
+  }
+  // NaN passes every comparison (a NaN checkpoint interval turned
+  // checkpoints off without a word): each duration must be a finite number.
+  const std::pair<const char*, double> durations[] = {
+      {"checkpoint_interval_seconds", c.checkpoint_interval_seconds()},
+      {"progress_interval_seconds", c.progress_interval_seconds()},
+      {"shutdown_grace_seconds", c.shutdown_grace_seconds()},
+      {"retention.max_age_days", c.retention().max_age_days()},
+      {"retention.sweep_interval_seconds", c.retention().sweep_interval_seconds()}};
+  for (const auto& [field, value] : durations) {
+    if (!std::isfinite(value)) add(field, "must be a finite number, got " + std::to_string(value));
   }
   if (c.progress_interval_seconds() < 0) {
     add("progress_interval_seconds",

@@ -307,6 +307,8 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
   const v1::Job& job = finished->job;
   if (finished->actions.remove_checkpoint) {
     remove_checkpoint(paths_, job_id);
+    // A worker that died or was stopped leaves its half-written result.
+    if (job.state() != v1::Job::SUCCEEDED) remove_result(paths_, job_id);
     metrics_.job_finished(job.state(), seconds_between(job.start_time(), job.end_time()));
   }
   if (job.state() == v1::Job::FAILED) {

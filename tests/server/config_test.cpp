@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 #include <spdlog/details/log_msg.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "config.hpp"
 #include "logging.hpp"
@@ -72,6 +74,19 @@ TEST(Config, BadValuesAreNamedWithTheirKey) {
   std::vector<std::string> fields;
   for (const auto& v : s.violations()) fields.push_back(v.field);
   EXPECT_EQ(fields, (std::vector<std::string>{"log_level", "log_format", "listen_address", "tls"}));
+}
+
+TEST(Config, ADurationThatIsNotAFiniteNumberIsNamed) {
+  v1::DaemonConfig config;
+  config.set_checkpoint_interval_seconds(std::nan(""));
+  config.set_shutdown_grace_seconds(std::numeric_limits<double>::infinity());
+  apply_defaults(config);
+  const Status s = check_config(config);
+  ASSERT_FALSE(s.ok());
+  std::vector<std::string> fields;
+  for (const auto& v : s.violations()) fields.push_back(v.field);
+  EXPECT_EQ(fields,
+            (std::vector<std::string>{"checkpoint_interval_seconds", "shutdown_grace_seconds"}));
 }
 
 TEST(Config, OpenAccessMeansLoopbackOnly) {

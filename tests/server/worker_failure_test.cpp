@@ -34,11 +34,15 @@ TEST(WorkerFailure, AWorkerKilledWithSigkillFailsOnlyItsJobWithTheReason) {
   wait_for_step(*stub, victim.job_id(), 5);
   const auto workers = workers_of(daemon.pid());
   ASSERT_EQ(workers.size(), 1u);
+  const fs::path partial = daemon.data_dir() / "results" / (victim.job_id() + ".h5.partial");
   const v1::Job other = submit(*stub, long_scenario(1));
   wait_for_state(*stub, other.job_id(), v1::Job::RUNNING);
+  const bool was_writing = fs::exists(partial);  // the result is open while the job runs
   ASSERT_EQ(kill(workers[0], SIGKILL), 0);
 
   const v1::Job failed = wait_for_state(*stub, victim.job_id(), v1::Job::FAILED, 10s);
+  EXPECT_TRUE(was_writing) << partial << " was not there while the job ran";
+  EXPECT_FALSE(fs::exists(partial)) << "the dead worker's half-written result is left behind";
   EXPECT_EQ(failed.failure().reason(), "WORKER_CRASHED");
   EXPECT_NE(failed.failure().message().find("killed by signal 9"), std::string::npos)
       << failed.failure().message();

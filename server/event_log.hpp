@@ -50,8 +50,7 @@ class EventLog {
   /// sequence >= `from`, or when its log is closed or deleted. Returns false
   /// (and registers nothing) when there is nothing to wait for: such an event
   /// already exists, or the job has ended or is gone; read again.
-  Result<bool> wait(const std::string& job_id, std::uint64_t from,
-                    std::weak_ptr<LogWaiter> waiter);
+  Result<bool> wait(const std::string& job_id, std::uint64_t from, std::weak_ptr<LogWaiter> waiter);
 
   /// Wakes the job's waiters and forgets the job (it was deleted).
   void forget(const std::string& job_id);

@@ -70,10 +70,10 @@ bool is_terminal(v1::Job::State state) {
 
 Result<Transition> start(const v1::Job& job, bool resume, const Timestamp& now) {
   if (job.state() != v1::Job::QUEUED) {
-    return Status(StatusCode::kFailedPrecondition,
-                  "job " + job.job_id() + " is " + v1::Job::State_Name(job.state()) +
-                      ", not QUEUED",
-                  "NOT_QUEUED");
+    return Status(
+        StatusCode::kFailedPrecondition,
+        "job " + job.job_id() + " is " + v1::Job::State_Name(job.state()) + ", not QUEUED",
+        "NOT_QUEUED");
   }
   Transition t = from(job, now);
   t.job.set_attempt(job.attempt() + 1);
@@ -104,8 +104,7 @@ Transition progress(const v1::Job& job, const std::optional<v1::Progress>& progr
   return t;
 }
 
-Transition worker_ended(const v1::Job& job, const WorkerEnd& end_of_worker,
-                        const Timestamp& now) {
+Transition worker_ended(const v1::Job& job, const WorkerEnd& end_of_worker, const Timestamp& now) {
   if (job.state() != v1::Job::RUNNING) return Transition{job, {}, {}};  // deleted or settled
   Transition t = from(job, now);
   const auto& outcome = end_of_worker.outcome;

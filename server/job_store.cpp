@@ -195,7 +195,8 @@ Status check_integrity(sqlite3* db, const std::filesystem::path& file) {
           "job database " + file.string() + " is damaged (" + what +
               "); ldemd will not serve it. Stop ldemd, keep a copy of the data directory, then "
               "either restore the file from a backup or salvage it with `sqlite3 " +
-              file.string() + " .recover | sqlite3 jobs-recovered.sqlite3` and move the result "
+              file.string() +
+              " .recover | sqlite3 jobs-recovered.sqlite3` and move the result "
               "into its place (docs/daemon.md, \"A damaged job database\")",
           "DATABASE_CORRUPT"};
 }

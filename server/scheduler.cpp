@@ -293,8 +293,8 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
       result->set_max_relative_residual(outcome->max_relative_residual());
     }
   }
-  job_state::WorkerEnd end{outcome, result, result_failure, exit,
-                          config_.worker_memory_limit_bytes(), stopping};
+  job_state::WorkerEnd end{
+      outcome, result, result_failure, exit, config_.worker_memory_limit_bytes(), stopping};
   auto finished = apply(job_id, [&](const v1::Job& job) -> Result<job_state::Transition> {
     return job_state::worker_ended(job, end, now_timestamp());
   });
@@ -321,9 +321,8 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
 }
 
 Result<v1::Job> Scheduler::cancel(const std::string& job_id) {
-  auto cancelled = apply(job_id, [&](const v1::Job& job) {
-    return job_state::cancel(job, now_timestamp());
-  });
+  auto cancelled =
+      apply(job_id, [&](const v1::Job& job) { return job_state::cancel(job, now_timestamp()); });
   if (!cancelled.ok()) return cancelled.status();
   if (cancelled->actions.signal_worker) {
     std::lock_guard lock(mutex_);

@@ -59,9 +59,9 @@ struct Session {
   std::uint64_t from = 1;  // the first sequence asked for
   std::vector<v1::JobEvent> events;
   bool outcome = false;
-  bool not_found = false;         // the job was deleted
-  bool ended_ok_early = false;    // OK without an outcome: only right past the log's end
-  int streams = 0;                // streams opened (reconnects + 1)
+  bool not_found = false;       // the job was deleted
+  bool ended_ok_early = false;  // OK without an outcome: only right past the log's end
+  int streams = 0;              // streams opened (reconnects + 1)
   std::vector<std::string> problems;
 };
 
@@ -116,8 +116,8 @@ Session follow(Endpoint& endpoint, const std::string& job_id, std::uint64_t from
       case grpc::StatusCode::NOT_FOUND:
         s.not_found = true;
         return s;
-      case grpc::StatusCode::CANCELLED:      // our drop, or the daemon shutting down
-      case grpc::StatusCode::UNAVAILABLE:    // a restart, or a read the daemon could not do
+      case grpc::StatusCode::CANCELLED:    // our drop, or the daemon shutting down
+      case grpc::StatusCode::UNAVAILABLE:  // a restart, or a read the daemon could not do
       case grpc::StatusCode::DEADLINE_EXCEEDED:
         std::this_thread::sleep_for(std::chrono::milliseconds(rng() % 50));
         continue;
@@ -245,8 +245,8 @@ TrialCount run_trial(std::uint64_t seed) {
       const auto& log = logs[s.job_id];
       if (s.ended_ok_early) {
         EXPECT_GT(s.from, log.size()) << "job " << s.job_id << ": a watch from " << s.from
-                                      << " ended OK without the outcome, after "
-                                      << s.events.size() << " of " << log.size() << " events";
+                                      << " ended OK without the outcome, after " << s.events.size()
+                                      << " of " << log.size() << " events";
         continue;
       }
       // From its first sequence to the outcome, exactly the stored log.

@@ -70,8 +70,8 @@ struct Row {
   v1::Job::State state = v1::Job::STATE_UNSPECIFIED;
   std::vector<std::string> events;
   Actions actions;
-  int attempt = -1;             // -1: unchanged
-  std::string failure_reason;   // for FAILED
+  int attempt = -1;            // -1: unchanged
+  std::string failure_reason;  // for FAILED
 };
 
 using Input = std::function<Result<Transition>(const v1::Job&)>;
@@ -132,25 +132,44 @@ std::vector<Row> rows() {
   };
   using S = v1::Job;
   return {
-      becomes("start a queued job", job_in(S::QUEUED, 0), start_with(false), S::RUNNING, {"RUNNING"}, spawn(), 1),
-      becomes("start again after a restart", job_in(S::QUEUED, 1), start_with(true), S::RUNNING, {"RUNNING"}, spawn(), 2),
+      becomes("start a queued job", job_in(S::QUEUED, 0), start_with(false), S::RUNNING,
+              {"RUNNING"}, spawn(), 1),
+      becomes("start again after a restart", job_in(S::QUEUED, 1), start_with(true), S::RUNNING,
+              {"RUNNING"}, spawn(), 2),
       refused("start a running job", job_in(S::RUNNING, 1), start_with(false), "NOT_QUEUED"),
       refused("start a cancelled job", job_in(S::CANCELLED, 0), start_with(false), "NOT_QUEUED"),
-      becomes("cancel a queued job", job_in(S::QUEUED), cancel_now, S::CANCELLED, {"CANCELLED", "outcome:CANCELLED"}, ended_actions()),
+      becomes("cancel a queued job", job_in(S::QUEUED), cancel_now, S::CANCELLED,
+              {"CANCELLED", "outcome:CANCELLED"}, ended_actions()),
       becomes("cancel a running job", job_in(S::RUNNING, 1), cancel_now, S::RUNNING, {}, signal()),
       refused("cancel a finished job", job_in(S::SUCCEEDED, 1), cancel_now, "JOB_ALREADY_ENDED"),
       refused("cancel a failed job", job_in(S::FAILED, 1), cancel_now, "JOB_ALREADY_ENDED"),
-      becomes("worker succeeds", job_in(S::RUNNING, 1), worker(ended(outcome(S::SUCCEEDED))), S::SUCCEEDED, {"SUCCEEDED", "outcome:SUCCEEDED"}, ended_actions()),
-      becomes("worker succeeds but its result is unreadable", job_in(S::RUNNING, 1), worker(ended(outcome(S::SUCCEEDED), false)), S::FAILED, {"FAILED", "outcome:FAILED"}, ended_actions(), -1, "IO_ERROR"),
-      becomes("worker reports failure", job_in(S::RUNNING, 1), worker(ended(outcome(S::FAILED, "NUMERICAL_INSTABILITY"))), S::FAILED, {"FAILED", "outcome:FAILED"}, ended_actions(), -1, "NUMERICAL_INSTABILITY"),
-      becomes("worker stops after a cancel", job_in(S::RUNNING, 1, true), worker(ended(outcome(S::CANCELLED))), S::CANCELLED, {"CANCELLED", "outcome:CANCELLED"}, ended_actions()),
-      becomes("worker killed after a cancel", job_in(S::RUNNING, 1, true), worker(ended(std::nullopt)), S::CANCELLED, {"CANCELLED", "outcome:CANCELLED"}, ended_actions()),
-      becomes("worker crashes", job_in(S::RUNNING, 1), worker(ended(std::nullopt)), S::FAILED, {"FAILED", "outcome:FAILED"}, ended_actions(), -1, "WORKER_CRASHED"),
-      becomes("daemon stops while it runs", job_in(S::RUNNING, 1), worker(ended(std::nullopt, true, /*stopping=*/true)), S::QUEUED, {"QUEUED"}, {}, 1),
-      becomes("daemon stops while a cancelled job winds down", job_in(S::RUNNING, 1, true), worker(ended(outcome(S::CANCELLED), true, /*stopping=*/true)), S::CANCELLED, {"CANCELLED", "outcome:CANCELLED"}, ended_actions()),
-      becomes("worker ends for a job settled meanwhile", job_in(S::CANCELLED, 1), worker(ended(outcome(S::SUCCEEDED))), S::CANCELLED, {}, {}),
-      becomes("recovered after a restart", job_in(S::RUNNING, 1), recover_with(3), S::QUEUED, {"QUEUED"}, {}, 1),
-      becomes("recovered once too often", job_in(S::RUNNING, 3), recover_with(3), S::FAILED, {"FAILED", "outcome:FAILED"}, ended_actions(), 3, "TOO_MANY_ATTEMPTS"),
+      becomes("worker succeeds", job_in(S::RUNNING, 1), worker(ended(outcome(S::SUCCEEDED))),
+              S::SUCCEEDED, {"SUCCEEDED", "outcome:SUCCEEDED"}, ended_actions()),
+      becomes("worker succeeds but its result is unreadable", job_in(S::RUNNING, 1),
+              worker(ended(outcome(S::SUCCEEDED), false)), S::FAILED, {"FAILED", "outcome:FAILED"},
+              ended_actions(), -1, "IO_ERROR"),
+      becomes("worker reports failure", job_in(S::RUNNING, 1),
+              worker(ended(outcome(S::FAILED, "NUMERICAL_INSTABILITY"))), S::FAILED,
+              {"FAILED", "outcome:FAILED"}, ended_actions(), -1, "NUMERICAL_INSTABILITY"),
+      becomes("worker stops after a cancel", job_in(S::RUNNING, 1, true),
+              worker(ended(outcome(S::CANCELLED))), S::CANCELLED,
+              {"CANCELLED", "outcome:CANCELLED"}, ended_actions()),
+      becomes("worker killed after a cancel", job_in(S::RUNNING, 1, true),
+              worker(ended(std::nullopt)), S::CANCELLED, {"CANCELLED", "outcome:CANCELLED"},
+              ended_actions()),
+      becomes("worker crashes", job_in(S::RUNNING, 1), worker(ended(std::nullopt)), S::FAILED,
+              {"FAILED", "outcome:FAILED"}, ended_actions(), -1, "WORKER_CRASHED"),
+      becomes("daemon stops while it runs", job_in(S::RUNNING, 1),
+              worker(ended(std::nullopt, true, /*stopping=*/true)), S::QUEUED, {"QUEUED"}, {}, 1),
+      becomes("daemon stops while a cancelled job winds down", job_in(S::RUNNING, 1, true),
+              worker(ended(outcome(S::CANCELLED), true, /*stopping=*/true)), S::CANCELLED,
+              {"CANCELLED", "outcome:CANCELLED"}, ended_actions()),
+      becomes("worker ends for a job settled meanwhile", job_in(S::CANCELLED, 1),
+              worker(ended(outcome(S::SUCCEEDED))), S::CANCELLED, {}, {}),
+      becomes("recovered after a restart", job_in(S::RUNNING, 1), recover_with(3), S::QUEUED,
+              {"QUEUED"}, {}, 1),
+      becomes("recovered once too often", job_in(S::RUNNING, 3), recover_with(3), S::FAILED,
+              {"FAILED", "outcome:FAILED"}, ended_actions(), 3, "TOO_MANY_ATTEMPTS"),
   };
 }
 

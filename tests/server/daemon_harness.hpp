@@ -113,6 +113,17 @@ class Daemon {
  public:
   explicit Daemon(std::vector<std::string> args = {}) : args_(std::move(args)) { start(); }
   ~Daemon() {
+    // A daemon that ended by itself (a crash, a sanitizer report) fails the
+    // test with its log, so that the streams it cut short are explained.
+    int status = 0;
+    if (pid_ > 0 && waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      ADD_FAILURE() << "ldemd exited by itself ("
+                    << (WIFEXITED(status) ? "code " + std::to_string(WEXITSTATUS(status))
+                                          : "signal " + std::to_string(WTERMSIG(status)))
+                    << "); its log:\n"
+                    << log_text();
+    }
     if (pid_ > 0) stop(SIGKILL);
   }
 

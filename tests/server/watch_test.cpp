@@ -53,7 +53,9 @@ TEST(Watch, FiftyConcurrentWatchersOfOneJobEachReceiveEveryEventInOrder) {
 TEST(Watch, AWatcherThatDisconnectsAndResumesFromSequenceMissesNothing) {
   Daemon daemon;
   auto stub = daemon.stub();
-  const v1::Job job = submit(*stub, long_scenario(2));
+  // Long enough to be running whatever the machine's load; cancelled once
+  // the watcher is away, so that the log still ends with an outcome.
+  const v1::Job job = submit(*stub, long_scenario(60));
   std::vector<v1::JobEvent> received;
   {
     v1::WatchJobRequest request;
@@ -72,6 +74,12 @@ TEST(Watch, AWatcherThatDisconnectsAndResumesFromSequenceMissesNothing) {
   ASSERT_TRUE(job_now);
   EXPECT_EQ(job_now->state(), v1::Job::RUNNING) << "the job ended before the drop; make it longer";
   std::this_thread::sleep_for(200ms);  // events go by while disconnected
+  {
+    v1::CancelJobRequest request;
+    request.set_job_id(job.job_id());
+    v1::Job cancelled;
+    ASSERT_TRUE(stub->CancelJob(context().get(), request, &cancelled).ok());
+  }
   const Watched rest = watch(*stub, job.job_id(), received.back().sequence() + 1);
   ASSERT_TRUE(rest.status.ok());
   received.insert(received.end(), rest.events.begin(), rest.events.end());

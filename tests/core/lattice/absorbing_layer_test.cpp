@@ -36,6 +36,14 @@ struct Measured {
   double residual = 0;           // its energy balance residual / external work
 };
 
+// Gives both runs the smaller of their two steps (so that the probes sample
+// the same times); returns the steps in `window` (s).
+std::uint64_t at_common_step(Prepared& a, Prepared& b, double window) {
+  const double dt = std::min(a.time_step.dt, b.time_step.dt);
+  a.time_step.dt = b.time_step.dt = dt;
+  return std::uint64_t(window / dt);
+}
+
 // v of one DOF at every step.
 std::vector<double> run_and_probe(const Model& m, Prepared prepared, const NodeRef& node, int axis,
                                   std::uint64_t steps, int threads, Measured* measured = nullptr) {
@@ -112,9 +120,7 @@ Measured p_wave_reflection(LayerFor layer_for) {
   Model reference = column(ref_depth);
   Prepared test_prepared = testing::prepared(test),
            reference_prepared = testing::prepared(reference);
-  const double dt = std::min(test_prepared.time_step.dt, reference_prepared.time_step.dt);
-  test_prepared.time_step.dt = reference_prepared.time_step.dt = dt;
-  const auto steps = std::uint64_t(window / dt);
+  const std::uint64_t steps = at_common_step(test_prepared, reference_prepared, window);
   const auto probe_k = [&](const Model& m) {
     return std::uint32_t(std::lround((m.domain.nz * kCell - probe_depth) / kCell));
   };
@@ -166,9 +172,7 @@ Measured rayleigh_reflection(LayerFor layer_for) {
   Model reference = slab(ref_length, ref_depth);
   Prepared test_prepared = testing::prepared(test),
            reference_prepared = testing::prepared(reference);
-  const double dt = std::min(test_prepared.time_step.dt, reference_prepared.time_step.dt);
-  test_prepared.time_step.dt = reference_prepared.time_step.dt = dt;
-  const auto steps = std::uint64_t(window / dt);
+  const std::uint64_t steps = at_common_step(test_prepared, reference_prepared, window);
   const auto probe = [&](const Model& m) {
     return NodeRef{NodeKind::Corner, std::uint32_t(std::lround(probe_x / kCell)), 0, m.domain.nz};
   };

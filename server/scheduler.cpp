@@ -10,6 +10,7 @@
 #include "common/sha256.hpp"
 #include "job_state.hpp"
 #include "proto_convert.hpp"
+#include "retention.hpp"
 #include "run/run_checkpoint.hpp"
 
 namespace ldem::server {
@@ -402,29 +403,14 @@ void Scheduler::apply_retention() {
     spdlog::error("retention: {}", succeeded.status().to_string());
     return;
   }
-  std::vector<v1::Job> kept;
-  for (v1::Job& job : succeeded.value()) {
-    if (!job.result().expired()) kept.push_back(std::move(job));
-  }
-  std::sort(kept.begin(), kept.end(), [](const v1::Job& a, const v1::Job& b) {
-    return seconds_between(b.end_time(), a.end_time()) < 0;  // oldest first
-  });
-  const auto now = now_timestamp();
-  std::uint64_t total = 0;
-  for (const v1::Job& job : kept) total += job.result().size_bytes();
-  for (const v1::Job& job : kept) {
-    const double age_days = seconds_between(job.end_time(), now) / 86400;
-    const bool too_old = policy.max_age_days() > 0 && age_days > policy.max_age_days();
-    const bool too_much = policy.max_total_bytes() > 0 && total > policy.max_total_bytes();
-    if (!too_old && !too_much) continue;
-    auto expired = apply(job.job_id(), [](const v1::Job& j) -> Result<job_state::Transition> {
+  for (const Expiry& e : results_to_expire(succeeded.value(), policy, now_timestamp())) {
+    auto expired = apply(e.job_id, [](const v1::Job& j) -> Result<job_state::Transition> {
       return job_state::expire_result(j, now_timestamp());
     });
     if (!expired.ok()) continue;
-    remove_result(paths_, job.job_id());
-    total -= job.result().size_bytes();
-    spdlog::info("job {}: result removed by the retention policy ({})", job.job_id(),
-                 too_old ? "older than max_age_days" : "over max_total_bytes");
+    remove_result(paths_, e.job_id);
+    spdlog::info("job {}: result removed by the retention policy ({})", e.job_id,
+                 e.too_old ? "older than max_age_days" : "over max_total_bytes");
   }
 }
 

@@ -39,7 +39,13 @@ std::string json_escape(std::string_view text) {
   return out;
 }
 
-std::string json_quote(std::string_view text) { return "\"" + json_escape(text) + "\""; }
+std::string json_quote(std::string_view text) {
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on "\"" + string.
+  std::string out = "\"";
+  out += json_escape(text);
+  out += '"';
+  return out;
+}
 
 std::string json_number(double value, const char* format) {
   if (!std::isfinite(value)) return "null";

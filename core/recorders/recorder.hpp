@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "common/status.hpp"
 #include "common/checkpoint_file.hpp"
+#include "common/status.hpp"
 #include "solver/simulation.hpp"
 
 namespace ldem {

@@ -23,8 +23,8 @@
 #include "lattice/lattice.hpp"
 #include "model/validate.hpp"
 #include "run/run.hpp"
-#include "solver/prepare.hpp"
 #include "run/run_checkpoint.hpp"
+#include "solver/prepare.hpp"
 #include "support/hdf5_compare.hpp"
 
 namespace ldem {

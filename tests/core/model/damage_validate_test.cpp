@@ -10,15 +10,10 @@
 #include "io/scenario_file.hpp"
 #include "model/report.hpp"
 #include "model/validate.hpp"
+#include "support/scenario_files.hpp"
 
 namespace ldem {
 namespace {
-
-v1::Scenario small_valid() {
-  Result<v1::Scenario> s = load_scenario(LDEM_TEST_DATA_DIR "/small_valid.textproto");
-  EXPECT_TRUE(s.ok()) << s.status().to_string();
-  return s.ok() ? s.value() : v1::Scenario{};
-}
 
 // Section 4's damage parameters on the ground material.
 v1::Scenario with_damage() {

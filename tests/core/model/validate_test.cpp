@@ -17,15 +17,10 @@
 #include "lattice/memory_estimate.hpp"
 #include "model/report.hpp"
 #include "solver/prepare.hpp"
+#include "support/scenario_files.hpp"
 
 namespace ldem {
 namespace {
-
-v1::Scenario small_valid() {
-  Result<v1::Scenario> s = load_scenario(LDEM_TEST_DATA_DIR "/small_valid.textproto");
-  EXPECT_TRUE(s.ok()) << s.status().to_string();
-  return s.ok() ? s.value() : v1::Scenario{};
-}
 
 std::string violations_text(const Status& status) { return status.to_string(); }
 

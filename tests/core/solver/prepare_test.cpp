@@ -13,15 +13,10 @@
 #include "model/validate.hpp"
 #include "solver/simulation.hpp"
 #include "solver/stable_step.hpp"
+#include "support/scenario_files.hpp"
 
 namespace ldem {
 namespace {
-
-v1::Scenario small_valid() {
-  Result<v1::Scenario> s = load_scenario(LDEM_TEST_DATA_DIR "/small_valid.textproto");
-  EXPECT_TRUE(s.ok()) << s.status().to_string();
-  return s.ok() ? s.value() : v1::Scenario{};
-}
 
 Model validated(const v1::Scenario& s) {
   Result<Model> m = validate(s);

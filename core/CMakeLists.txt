@@ -13,5 +13,5 @@ target_link_libraries(ldem_core
 # stiffness); without trapping math GCC evaluates both and vectorises the loops
 # (with it, neither vectorises). No FP exception flag is ever read, and the
 # values stay IEEE: the bits are the same.
-set_source_files_properties(solver/damage_update.cpp solver/lattice_kernel.cpp
+set_source_files_properties(solver/damage_update.cpp solver/lattice_kernel.cpp solver/dilatation.cpp
                             PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

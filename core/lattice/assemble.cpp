@@ -23,6 +23,15 @@ BarStiffnessFactors bar_stiffness_factors(double poisson_ratio) {
   return f;
 }
 
+BarStiffnessFactors bar_stiffness_factors(const MaterialModel& material) {
+  BarStiffnessFactors f = bar_stiffness_factors(material.poisson_ratio);
+  if (material.has_dilatation()) {
+    f.delta = 9.0 / 8;  // Eq. 4 at nu = 1/4
+    f.diagonal = 1.5 * f.phi;
+  }
+  return f;
+}
+
 double mass_damping_alpha(const MaterialModel& material, double reference_frequency) {
   return 4 * std::numbers::pi * material.damping_ratio * reference_frequency;
 }
@@ -90,7 +99,7 @@ void add_cell(Lattice& lat, const Model& model, std::uint32_t i, std::uint32_t j
               const MaterialModel& mat, double alpha) {
   const LatticeGrid& g = lat.grid;
   const double l = lat.cell_size;
-  const BarStiffnessFactors f = bar_stiffness_factors(mat.poisson_ratio);
+  const BarStiffnessFactors f = bar_stiffness_factors(mat);
   // As multiples of the reference (ground) stiffness: 1 in the ground.
   const double k_longitudinal =
       f.longitudinal * mat.young_modulus * l / lat.reference_stiffness[kEdgeX];
@@ -129,6 +138,17 @@ void add_cell(Lattice& lat, const Model& model, std::uint32_t i, std::uint32_t j
     }
   }
   const double cell_mass = mat.density * l * l * l;
+  if (lat.has_dilatation()) {
+    // Volume shares like the mass's: L^3 / 2 to the centre, L^3 / 16 to each corner.
+    const double modulus_volume = mat.dilatation_modulus() * l * l * l;
+    lat.centres.dilatation_modulus[centre] += modulus_volume / 2;
+    lat.centres.dilatation_weight[centre] += 8;  // diagonal count, inverted in assemble()
+    for (std::uint32_t o = 0; o < 8; ++o) {
+      const std::size_t s = g.corner_slot(i + (o & 1), j + ((o >> 1) & 1), k + ((o >> 2) & 1));
+      lat.corners.dilatation_modulus[s] += modulus_volume / 16;
+      lat.corners.dilatation_weight[s] += 1;
+    }
+  }
   lat.centres.mass[centre] += cell_mass / 2;
   lat.centres.damping[centre] += alpha * cell_mass / 2;
   for (std::uint32_t o = 0; o < 8; ++o) {
@@ -282,7 +302,15 @@ Lattice assemble(const Model& model) {
     lat.stiffness[f].assign(f <= kEdgeZ ? lat.grid.corner_slots() : lat.grid.centre_slots(), 0.0f);
   }
   const MaterialModel& ground = model.materials[model.ground_material];
-  const BarStiffnessFactors gf = bar_stiffness_factors(ground.poisson_ratio);
+  const BarStiffnessFactors gf = bar_stiffness_factors(ground);
+  const bool dilatation = std::any_of(model.materials.begin(), model.materials.end(),
+                                      [](const MaterialModel& m) { return m.has_dilatation(); });
+  if (dilatation) {
+    for (NodeTable* t : {&lat.corners, &lat.centres}) {
+      t->dilatation_modulus.assign(t->mass.size(), 0.0);
+      t->dilatation_weight.assign(t->mass.size(), 0.0);
+    }
+  }
   for (int f = 0; f < kBarFamilyCount; ++f) {
     lat.reference_stiffness[f] =
         (f < kDiagonal0 ? gf.longitudinal : gf.diagonal) * ground.young_modulus * d.cell_size;
@@ -298,6 +326,11 @@ Lattice assemble(const Model& model) {
         if (m == kRemovedCell) continue;
         add_cell(lat, model, i, j, k, model.materials[m], alpha[m]);
       }
+    }
+  }
+  if (dilatation) {
+    for (NodeTable* t : {&lat.corners, &lat.centres}) {
+      for (double& w : t->dilatation_weight) w = w > 0 ? 3 / w : 0.0;
     }
   }
   apply_face_conditions(lat, model);

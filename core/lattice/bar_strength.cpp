@@ -12,7 +12,7 @@ namespace ldem {
 
 BarDamageConstants bar_damage_constants(const MaterialModel& material, double characteristic_length,
                                         double cell_size) {
-  const BarStiffnessFactors f = bar_stiffness_factors(material.poisson_ratio);
+  const BarStiffnessFactors f = bar_stiffness_factors(material);
   const double l = cell_size, ld = std::sqrt(3.0) / 2 * l;
   // E A_n / L_n = phi E L gives A_n = phi L^2; E A_d / L_d = diagonal E L gives A_d = diagonal L
   // L_d.

@@ -36,6 +36,13 @@ struct NodeTable {
   /// material's so that the ledger counts it as absorbed; empty when no layer.
   AlignedVector<double> layer_damping;
   std::array<AlignedVector<std::uint8_t>, 3> fixed;  // 1 where the DOF is held at zero
+  /// The nodal dilatation term (docs/poisson.md), empty when no material has
+  /// it: J, K_v V, the sum of the node's cell shares of (lambda - mu) times
+  /// volume (like its mass); and w = 3 / (the node's number of diagonal bars),
+  /// so that theta = w sum eps_b is the exact trace of a homogeneous strain in
+  /// the interior and on faces.
+  AlignedVector<double> dilatation_modulus;
+  AlignedVector<double> dilatation_weight;
 };
 
 /// A Lysmer-Kuhlemeyer dashpot on one DOF of a corner node of an absorbing face.
@@ -75,6 +82,7 @@ struct Lattice {
   /// Empty arrays when no material has damage (SPEC 2.3).
   std::array<AlignedVector<float>, kBarFamilyCount> peak_strain, rupture_strain;
   bool has_damage() const { return !peak_strain[0].empty(); }
+  bool has_dilatation() const { return !corners.dilatation_modulus.empty(); }
   std::vector<Dashpot> dashpots;
   /// Sorted by slot; the springs of centre row r are
   /// [mirror_spring_row_begin[r], mirror_spring_row_begin[r + 1]).
@@ -107,6 +115,9 @@ struct BarStiffnessFactors {
   double diagonal = 0;      // E A_d / L_d = diagonal * E * L
 };
 BarStiffnessFactors bar_stiffness_factors(double poisson_ratio);
+/// The factors of a material's lattice: Eq. 1-4, with the diagonals frozen at
+/// their nu = 1/4 value (3/2) phi when the dilatation term is on (phi E = mu).
+BarStiffnessFactors bar_stiffness_factors(const MaterialModel& material);
 
 /// Alpha of c = alpha m for a material: 4 pi xi f_p (the true ratio), or 2 pi xi f_p
 /// under the paper's Eq. 6 as printed (the model stores xi already halved then).

@@ -17,10 +17,16 @@ inline constexpr std::uint64_t kBytesPerCentreSlot = 8 + 8 + 3 + 11 * 4 + 9 * 8 
 /// With damage, per bar slot: eps_p, eps_r, kappa and the tension ratio (4 floats).
 inline constexpr std::uint64_t kDamageBytesPerBarSlot = 4 * 4;
 
-inline std::uint64_t estimate_state_bytes(const LatticeGrid& g, bool damage = false) {
+/// With the dilatation term, per node slot: K_v V, the weight and the step's
+/// bar load q (3 doubles).
+inline constexpr std::uint64_t kDilatationBytesPerSlot = 3 * 8;
+
+inline std::uint64_t estimate_state_bytes(const LatticeGrid& g, bool damage = false,
+                                          bool dilatation = false) {
   const std::uint64_t bar_slots = g.corner_slots() * 3 + g.centre_slots() * 11;
   return g.corner_slots() * kBytesPerCornerSlot + g.centre_slots() * kBytesPerCentreSlot +
-         (damage ? bar_slots * kDamageBytesPerBarSlot : 0);
+         (damage ? bar_slots * kDamageBytesPerBarSlot : 0) +
+         (dilatation ? (g.corner_slots() + g.centre_slots()) * kDilatationBytesPerSlot : 0);
 }
 
 }  // namespace ldem

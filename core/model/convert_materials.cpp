@@ -54,6 +54,53 @@ DamageModel check_damage(Conversion& c, const std::string& path, const v1::Damag
   return d;
 }
 
+// The largest nu of the dilatation lattice: its verification (docs/poisson.md)
+// covers up to here; positive definite to 0.49 by the research note's zone scan.
+constexpr double kMaxDilatationPoissonRatio = 0.45;
+
+// Checks nu against the lattice that will carry it; returns whether that is
+// the dilatation lattice.
+bool check_poisson(Conversion& c, const std::string& path, const v1::Material& p) {
+  const double nu = p.poisson_ratio();
+  const std::string field = path + ".poisson_ratio";
+  switch (p.poisson_model()) {
+    case v1::POISSON_MODEL_UNSPECIFIED:
+    case v1::POISSON_MODEL_DILATATION:
+      if (!std::isfinite(nu) || !(nu >= 0) || !(nu <= kMaxDilatationPoissonRatio)) {
+        c.add(field, "must be in [0, " + num(kMaxDilatationPoissonRatio) +
+                         "] for the dilatation lattice (poisson_model), got " + num(nu));
+      } else if (nu < 0.25 && p.has_damage()) {
+        // Below 1/4 the dilatation modulus lambda - mu is negative: elastic
+        // bars stay stable, but once bars soften the energy has no lower bound.
+        c.add(field, "is " + num(nu) +
+                         ", below 0.25 with damage: the dilatation lattice would need a negative "
+                         "volumetric modulus (lambda - mu < 0), unbounded once bars break; the "
+                         "right-angle springs that cover nu < 0.25 with damage are not built. Use "
+                         "nu >= 0.25, or poisson_model: POISSON_MODEL_BARS_ONLY (Eq. 1-4, "
+                         "anisotropic)");
+      }
+      return true;
+    case v1::POISSON_MODEL_BARS_ONLY:
+      if (!std::isfinite(nu) || !(nu > -1) || !(nu < 0.5)) {
+        c.add(field, "must be in (-1, 0.5), got " + num(nu));
+      } else if (!(nu > 0)) {
+        // Eq. 2 and 4: the diagonal bars' stiffness is (4 delta / 3) phi E L with
+        // delta = 9 nu / (4 - 8 nu), zero at nu = 0 and negative below: the
+        // lattice would have no shear stiffness (a mechanism) or be unstable.
+        c.add(field,
+              "must be > 0 for the bars-only lattice, got " + num(nu) +
+                  ": its diagonal bars' stiffness (Eq. 2, delta = 9 nu/(4 - 8 nu)) would "
+                  "be " +
+                  (nu == 0 ? "zero, leaving no shear stiffness" : "negative, an unstable lattice"));
+      }
+      return false;
+    default:
+      c.add(path + ".poisson_model",
+            "unknown value " + std::to_string(static_cast<int>(p.poisson_model())));
+      return true;
+  }
+}
+
 }  // namespace
 
 void convert_materials(Conversion& c) {
@@ -75,18 +122,7 @@ void convert_materials(Conversion& c) {
       c.material_index.emplace(p.name(), static_cast<std::uint16_t>(i));
     }
     c.positive(path + ".young_modulus", p.young_modulus());
-    const double nu = p.poisson_ratio();
-    if (!std::isfinite(nu) || !(nu > -1) || !(nu < 0.5)) {
-      c.add(path + ".poisson_ratio", "must be in (-1, 0.5), got " + num(nu));
-    } else if (!(nu > 0)) {
-      // Eq. 2 and 4: the diagonal bars' stiffness is (4 delta / 3) phi E L with
-      // delta = 9 nu / (4 - 8 nu), zero at nu = 0 and negative below: the
-      // lattice would have no shear stiffness (a mechanism) or be unstable.
-      c.add(path + ".poisson_ratio",
-            "must be > 0 for this lattice, got " + num(nu) +
-                ": its diagonal bars' stiffness (Eq. 2, delta = 9 nu/(4 - 8 nu)) would be " +
-                (nu == 0 ? "zero, leaving no shear stiffness" : "negative, an unstable lattice"));
-    }
+    const bool dilatation = check_poisson(c, path, p);
     c.positive(path + ".density", p.density());
     c.non_negative(path + ".damping_ratio", p.damping_ratio());
     MaterialModel m;
@@ -95,6 +131,7 @@ void convert_materials(Conversion& c) {
     m.poisson_ratio = p.poisson_ratio();
     m.density = p.density();
     m.damping_ratio = p.damping_ratio();
+    m.dilatation_lattice = dilatation;
     if (p.has_damage()) m.damage = check_damage(c, path + ".damage", p.damage(), p.young_modulus());
     c.model.materials.push_back(std::move(m));
   }

@@ -68,9 +68,12 @@ void derive_report(Conversion& c) {
   r.cells = g.cell_count();
   r.nodes = g.node_count();
   r.bars = g.bar_count();
-  bool damage = false;
-  for (const MaterialModel& m : c.model.materials) damage |= m.damage.has_value();
-  r.memory_estimate_bytes = estimate_state_bytes(g, damage);
+  bool damage = false, dilatation = false;
+  for (const MaterialModel& m : c.model.materials) {
+    damage |= m.damage.has_value();
+    dilatation |= m.has_dilatation();
+  }
+  r.memory_estimate_bytes = estimate_state_bytes(g, damage, dilatation);
 
   std::vector<bool> used(c.model.materials.size(), false);
   for (const std::uint16_t m : c.model.cell_material) {
@@ -83,7 +86,7 @@ void derive_report(Conversion& c) {
       c.warn(label + ": no cell is made of it");
     }
     const double nu = m.poisson_ratio;
-    if (nu != 0.25) {
+    if (nu != 0.25 && !m.dilatation_lattice) {
       // SPEC 4: Eq. 1-4 give the right C11 and C12 but C44 / mu = 2 nu / (1 - 2 nu).
       const double shear = 2 * nu / (1 - 2 * nu);
       const double s_error = (std::sqrt(shear) - 1) * 100;
@@ -93,7 +96,8 @@ void derive_report(Conversion& c) {
                     "too %s)",
                     shear, std::abs(s_error), s_error > 0 ? "fast" : "slow");
       c.warn(label + ": nu = " + format_ratio(nu) +
-             ": the lattice is isotropic only for nu = 0.25; " + buf);
+             ": the bars-only lattice (poisson_model) is isotropic only for nu = 0.25; " + buf +
+             "; the default dilatation lattice is isotropic for nu in [0, 0.45]");
     }
   }
 

@@ -28,6 +28,13 @@ double MaterialModel::rayleigh_wave_speed() const {
   return std::sqrt(0.5 * (lo + hi)) * s_wave_speed();
 }
 
+double MaterialModel::dilatation_modulus() const {
+  if (!has_dilatation()) return 0;
+  const double nu = poisson_ratio;
+  // lambda - mu = E nu / ((1 + nu)(1 - 2 nu)) - E / (2 (1 + nu)).
+  return young_modulus * (4 * nu - 1) / (2 * (1 + nu) * (1 - 2 * nu));
+}
+
 const char* face_name(Face face) {
   switch (face) {
     case Face::XMin:

@@ -65,10 +65,18 @@ struct MaterialModel {
   double density = 0;        // kg/m^3
   double damping_ratio = 0;  // true ratio at f_p (after the convention is applied)
   std::optional<DamageModel> damage = std::nullopt;  // none: elastic bars
+  /// The dilatation lattice (docs/poisson.md): for nu != 1/4 the diagonals
+  /// keep their nu = 1/4 stiffness and each node adds 1/2 (lambda - mu) V
+  /// theta^2; false: Eq. 1-4 alone (anisotropic unless nu = 1/4).
+  bool dilatation_lattice = true;
 
   double p_wave_speed() const;         // m/s, Eq. 14
   double s_wave_speed() const;         // m/s, Eq. 15
   double rayleigh_wave_speed() const;  // m/s, exact root of the Rayleigh equation
+  /// Whether the nodal dilatation term is on: the dilatation lattice and nu != 1/4.
+  bool has_dilatation() const { return dilatation_lattice && poisson_ratio != 0.25; }
+  /// Pa: K_v = lambda - mu of the dilatation term, 0 when it is off.
+  double dilatation_modulus() const;
 };
 
 /// A sponge of graded mass-proportional damping in front of the absorbing

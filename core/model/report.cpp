@@ -3,6 +3,7 @@
 // prepare().
 #include "model/report.hpp"
 
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 
@@ -17,6 +18,27 @@ namespace {
   std::vsnprintf(buf, sizeof buf, format, args);
   va_end(args);
   out += buf;
+}
+
+// The long-wave speeds of the material's lattice. The dilatation lattice is
+// isotropic (the continuum's speeds); bars alone have cubic constants C11 =
+// lambda + 2 mu, C12 = C44 = lambda, so the speeds depend on direction.
+void append_lattice_speeds(std::string& out, const MaterialModel& m) {
+  if (m.poisson_ratio == 0.25 || m.dilatation_lattice) {
+    append(out, "        lattice: isotropic%s, the same speeds in every direction\n",
+           m.has_dilatation() ? " (bars + nodal dilatation term)" : "");
+    return;
+  }
+  const double nu = m.poisson_ratio, e = m.young_modulus, rho = m.density;
+  const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu)), mu = e / (2 * (1 + nu));
+  const double c11 = lambda + 2 * mu, c12 = lambda, c44 = lambda;
+  auto v = [rho](double c) { return std::sqrt(c / rho); };
+  append(out,
+         "        lattice (bars only, anisotropic): v_P = %.2f / %.2f / %.2f m/s along "
+         "[100] / [110] / [111];\n"
+         "          v_S = %.2f along [100], %.2f and %.2f along [110], %.2f along [111]\n",
+         v(c11), v((c11 + c12 + 2 * c44) / 2), v((c11 + 2 * c12 + 4 * c44) / 3), v(c44), v(c44),
+         v((c11 - c12) / 2), v((c11 - c12 + c44) / 3));
 }
 
 }  // namespace
@@ -54,6 +76,7 @@ std::string format_report(const Model& model, const ModelReport& r) {
            "        v_P = %.2f m/s, v_S = %.2f m/s, v_R = %.2f m/s\n",
            m.young_modulus, m.poisson_ratio, m.density, m.damping_ratio, m.p_wave_speed(),
            m.s_wave_speed(), m.rayleigh_wave_speed());
+    append_lattice_speeds(out, m);
   }
   if (r.highest_frequency > 0) {
     append(out, "  highest frequency: %g Hz\n", r.highest_frequency);

@@ -32,7 +32,7 @@ DamageRecord record_damage(const Simulation& sim) {
       const MaterialModel& mat = model.materials[*m];
       const Vec3 mid = bar_midpoint(lat, f, start);
       // The bar's share of a full bar of its own material: its A* share.
-      const BarStiffnessFactors factors = bar_stiffness_factors(mat.poisson_ratio);
+      const BarStiffnessFactors factors = bar_stiffness_factors(mat);
       const double full_stiffness = (f < kDiagonal0 ? factors.longitudinal : factors.diagonal) *
                                     mat.young_modulus * lat.cell_size;
       const double share = lat.bar_stiffness(f, s) / full_stiffness;

@@ -10,7 +10,9 @@
 #include <omp.h>
 
 #include "solver/bar_elongation.hpp"
+#include "solver/dilatation.hpp"
 #include "solver/family_rows.hpp"
+#include "solver/lattice_rows.hpp"
 
 #include <array>
 #include <cmath>
@@ -20,27 +22,17 @@
 namespace ldem {
 namespace {
 
-struct Row {
-  const double* x;
-  const double* y;
-  const double* z;
-};
-
-struct Bars {
-  const float* k;  // stiffness ratio
-  const float* w;  // tension ratio (damage)
-};
-
 // A bar end seen from node A: the bar vector X = (SX, SY, SZ) * h points
 // from A to B. Nonlinear: the axial force k (l - L0) along the current bar,
 // with l^2 - L0^2 = 2 X.du + du.du so that small strains keep their digits.
 // With damage, a bar in tension has the secant stiffness w k (bar_law.hpp);
 // the sign test uses operands that are exact negations at the two ends, so
-// both ends agree.
-template <bool kNonlinear, bool kDamage, int SX, int SY, int SZ>
-inline void add_bar_end(double kb, double w, double h, double l0, double inv_l0_sq, double ax,
-                        double ay, double az, double bx, double by, double bz, double& fx,
-                        double& fy, double& fz) {
+// both ends agree. With kDilatation, q is the sum of the two ends' bar
+// loads (dilatation.hpp), an axial force of its own along the bar.
+template <bool kNonlinear, bool kDamage, bool kDilatation, int SX, int SY, int SZ>
+inline void add_bar_end(double kb, double w, double h, double l0, double inv_l0_sq, double q,
+                        double ax, double ay, double az, double bx, double by, double bz,
+                        double& fx, double& fy, double& fz) {
   const double x0 = SX * h, x1 = SY * h, x2 = SZ * h;
   const double dux = bx - ax, duy = by - ay, duz = bz - az;
   if constexpr (kNonlinear) {
@@ -49,102 +41,43 @@ inline void add_bar_end(double kb, double w, double h, double l0, double inv_l0_
     const double stretch =
         2.0 * (x0 * dux + x1 * duy + x2 * duz) + (dux * dux + duy * duy + duz * duz);
     if constexpr (kDamage) kb *= stretch > 0 ? w : 1.0;
-    const double s = kb * stretch / ((l + l0) * l);
+    double s;
+    if constexpr (kDilatation) {
+      s = (kb * stretch / (l + l0) + q) / l;
+    } else {
+      s = kb * stretch / ((l + l0) * l);
+    }
     fx += s * dx;
     fy += s * dy;
     fz += s * dz;
   } else {
     const double projection = x0 * dux + x1 * duy + x2 * duz;
     if constexpr (kDamage) kb *= projection > 0 ? w : 1.0;
-    const double s = kb * projection * inv_l0_sq;
+    double s = kb * projection * inv_l0_sq;
+    if constexpr (kDilatation) s += q / l0;
     fx += s * x0;
     fy += s * x1;
     fz += s * x2;
   }
 }
 
-// Views of the displacement rows with zero rows for neighbours beyond the box.
-class RowAccess {
- public:
-  RowAccess(const Lattice& lattice, const std::array<AlignedVector<double>, 3>& corner_u,
-            const std::array<AlignedVector<double>, 3>& centre_u, const BarDamageState& damage)
-      : lat_(lattice),
-        g_(lattice.grid),
-        cu_(corner_u),
-        zu_(centre_u),
-        damage_(damage),
-        zero_u_(g_.row_stride + 8, 0.0),
-        zero_k_(g_.row_stride + 8, 0.0f),
-        zeros_(zero_u_.data()) {}
-
-  // Row pointers point at slot 0 (the ghost before node 0).
-  Row corner(long j, long k) const {
-    if (j < 0 || k < 0 || j > long(g_.ny) || k > long(g_.nz)) return {zeros_, zeros_, zeros_};
-    const std::size_t o = g_.corner_row(j, k) * g_.row_stride;
-    return {cu_[0].data() + o, cu_[1].data() + o, cu_[2].data() + o};
-  }
-  Row centre(long j, long k) const {
-    if (j < 0 || k < 0 || j >= long(g_.ny) || k >= long(g_.nz)) return {zeros_, zeros_, zeros_};
-    const std::size_t o = g_.centre_row(j, k) * g_.row_stride;
-    return {zu_[0].data() + o, zu_[1].data() + o, zu_[2].data() + o};
-  }
-  // The bars of a family starting in a row: stiffness ratios and, with
-  // damage, tension ratios, both at slot 0.
-  Bars corner_bars(int family, long j, long k) const {
-    if (j < 0 || k < 0 || j > long(g_.ny) || k > long(g_.nz)) return {zero_floats(), zero_floats()};
-    const std::size_t o = g_.corner_row(j, k) * g_.row_stride;
-    return {lat_.stiffness[family].data() + o, tension_ratio(family, o)};
-  }
-  Bars centre_bars(int family, long j, long k) const {
-    if (j < 0 || k < 0 || j >= long(g_.ny) || k >= long(g_.nz))
-      return {zero_floats(), zero_floats()};
-    const std::size_t o = g_.centre_row(j, k) * g_.row_stride;
-    return {lat_.stiffness[family].data() + o, tension_ratio(family, o)};
-  }
-
- private:
-  const float* zero_floats() const { return zero_k_.data(); }
-  const float* tension_ratio(int family, std::size_t offset) const {
-    return damage_.enabled() ? damage_.tension_ratio[family].data() + offset : zero_floats();
-  }
-  const Lattice& lat_;
-  const LatticeGrid& g_;
-  const std::array<AlignedVector<double>, 3>& cu_;
-  const std::array<AlignedVector<double>, 3>& zu_;
-  const BarDamageState& damage_;
-  std::vector<double> zero_u_;  // the displacement of nodes beyond the box
-  std::vector<float> zero_k_;   // the stiffness of bars beyond the box
-  const double* zeros_;
-};
-
-Row shift(Row r, long offset) { return {r.x + offset, r.y + offset, r.z + offset}; }
-
-// One bar family seen from a row of nodes: element i of `k`, `w` and `b`
-// belong to the bar of node i and its other end.
-struct Ends {
-  const float* k;
-  const float* w;
-  Row b;
-  double k_reference;
-};
-
-Ends ends(Bars bars, long offset, Row b, double k_reference) {
-  return {bars.k + offset, bars.w + offset, b, k_reference};
-}
-
-template <bool kNL, bool kDmg, int SX, int SY, int SZ>
+// kVol: a diagonal of the dilatation lattice, q_self the node's own bar load;
+// an absent bar (zero stiffness) carries none.
+template <bool kNL, bool kDmg, int SX, int SY, int SZ, bool kVol = false>
 inline void add_end(const Ends& e, std::size_t i, double h, double l0, double ax, double ay,
-                    double az, double& fx, double& fy, double& fz) {
-  add_bar_end<kNL, kDmg, SX, SY, SZ>(
+                    double az, double& fx, double& fy, double& fz, double q_self = 0) {
+  add_bar_end<kNL, kDmg, kVol, SX, SY, SZ>(
       e.k_reference * static_cast<double>(e.k[i]), kDmg ? static_cast<double>(e.w[i]) : 1.0, h, l0,
-      1.0 / (l0 * l0), ax, ay, az, e.b.x[i], e.b.y[i], e.b.z[i], fx, fy, fz);
+      1.0 / (l0 * l0), kVol ? (e.k[i] != 0.0f ? q_self + e.q[i] : 0.0) : 0.0, ax, ay, az, e.b.x[i],
+      e.b.y[i], e.b.z[i], fx, fy, fz);
 }
 
 // Forces on the nx + 1 corner nodes of row (j, k), into f[0..nx], in one
 // fused pass: the 14 bar ends of each node accumulate in registers.
-template <bool kNL, bool kDmg>
-void gather_corner_row(const Lattice& lat, const RowAccess& rows, long j, long k,
-                       double* __restrict fx, double* __restrict fy, double* __restrict fz) {
+template <bool kNL, bool kDmg, bool kVol>
+void gather_corner_row(const Lattice& lat, const RowAccess& rows, const DilatationLoads* loads,
+                       long j, long k, double* __restrict fx, double* __restrict fy,
+                       double* __restrict fz) {
   const std::size_t n = lat.grid.nx + 1;
   const double h = 0.5 * lat.cell_size, l = lat.cell_size, ld = std::sqrt(3.0) * h;
   const auto& ref = lat.reference_stiffness;
@@ -160,17 +93,13 @@ void gather_corner_row(const Lattice& lat, const RowAccess& rows, long j, long k
       ends(rows.corner_bars(kEdgeZ, j, k), 1, shift(rows.corner(j, k + 1), 1), ref[kEdgeZ]),
       ends(rows.corner_bars(kEdgeZ, j, k - 1), 1, shift(rows.corner(j, k - 1), 1), ref[kEdgeZ]),
   };
-  // Corner (i,j,k) is end D of the diagonal from centre (i-ox, j-oy, k-oz);
-  // from the corner the bar points to that centre: (1 - 2 o) h per axis.
   Ends d[8];
-  for (int D = 0; D < 8; ++D) {
-    const int ox = D & 1, oy = (D >> 1) & 1, oz = (D >> 2) & 1;
-    d[D] = ends(rows.centre_bars(kDiagonal0 + D, j - oy, k - oz), 1 - ox,
-                shift(rows.centre(j - oy, k - oz), 1 - ox), ref[kDiagonal0 + D]);
-  }
+  corner_diagonals(lat, rows, j, k, kVol ? &loads->centre : nullptr, d);
+  const double* q = kVol ? rows.corner_scalar(loads->corner, j, k) + 1 : nullptr;
 #pragma omp simd
   for (std::size_t i = 0; i < n; ++i) {
     const double ax = self.x[i], ay = self.y[i], az = self.z[i];
+    const double qi = kVol ? q[i] : 0.0;
     double gx = 0, gy = 0, gz = 0;
     add_end<kNL, kDmg, 2, 0, 0>(e[0], i, h, l, ax, ay, az, gx, gy, gz);
     add_end<kNL, kDmg, -2, 0, 0>(e[1], i, h, l, ax, ay, az, gx, gy, gz);
@@ -178,14 +107,14 @@ void gather_corner_row(const Lattice& lat, const RowAccess& rows, long j, long k
     add_end<kNL, kDmg, 0, -2, 0>(e[3], i, h, l, ax, ay, az, gx, gy, gz);
     add_end<kNL, kDmg, 0, 0, 2>(e[4], i, h, l, ax, ay, az, gx, gy, gz);
     add_end<kNL, kDmg, 0, 0, -2>(e[5], i, h, l, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, 1, 1, 1>(d[0], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, -1, 1, 1>(d[1], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, 1, -1, 1>(d[2], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, -1, -1, 1>(d[3], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, 1, 1, -1>(d[4], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, -1, 1, -1>(d[5], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, 1, -1, -1>(d[6], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, -1, -1, -1>(d[7], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, 1, 1, 1, kVol>(d[0], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, -1, 1, 1, kVol>(d[1], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, 1, -1, 1, kVol>(d[2], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, -1, -1, 1, kVol>(d[3], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, 1, 1, -1, kVol>(d[4], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, -1, 1, -1, kVol>(d[5], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, 1, -1, -1, kVol>(d[6], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, -1, -1, -1, kVol>(d[7], i, h, ld, ax, ay, az, gx, gy, gz, qi);
     fx[i] = gx;
     fy[i] = gy;
     fz[i] = gz;
@@ -193,21 +122,18 @@ void gather_corner_row(const Lattice& lat, const RowAccess& rows, long j, long k
 }
 
 // Forces on the nx centre nodes of row (j, k), into f[0..nx-1].
-template <bool kNL, bool kDmg>
-void gather_centre_row(const Lattice& lat, const RowAccess& rows, long j, long k,
-                       double* __restrict fx, double* __restrict fy, double* __restrict fz) {
+template <bool kNL, bool kDmg, bool kVol>
+void gather_centre_row(const Lattice& lat, const RowAccess& rows, const DilatationLoads* loads,
+                       long j, long k, double* __restrict fx, double* __restrict fy,
+                       double* __restrict fz) {
   const std::size_t n = lat.grid.nx;
   const double h = 0.5 * lat.cell_size, l = lat.cell_size, ld = std::sqrt(3.0) * h;
   const auto& ref = lat.reference_stiffness;
   const Row row = rows.centre(j, k);
   const Row self = shift(row, 1);
-  // Diagonal D from centre (i,j,k) to corner (i+ox, j+oy, k+oz): (2 o - 1) h.
   Ends d[8];
-  for (int D = 0; D < 8; ++D) {
-    const int ox = D & 1, oy = (D >> 1) & 1, oz = (D >> 2) & 1;
-    d[D] = ends(rows.centre_bars(kDiagonal0 + D, j, k), 1,
-                shift(rows.corner(j + oy, k + oz), 1 + ox), ref[kDiagonal0 + D]);
-  }
+  centre_diagonals(lat, rows, j, k, kVol ? &loads->corner : nullptr, d);
+  const double* q = kVol ? rows.centre_scalar(loads->centre, j, k) + 1 : nullptr;
   const Bars bx = rows.centre_bars(kCentreX, j, k);
   const Ends e[6] = {
       ends(bx, 1, shift(row, 2), ref[kCentreX]),
@@ -220,15 +146,16 @@ void gather_centre_row(const Lattice& lat, const RowAccess& rows, long j, long k
 #pragma omp simd
   for (std::size_t i = 0; i < n; ++i) {
     const double ax = self.x[i], ay = self.y[i], az = self.z[i];
+    const double qi = kVol ? q[i] : 0.0;
     double gx = 0, gy = 0, gz = 0;
-    add_end<kNL, kDmg, -1, -1, -1>(d[0], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, 1, -1, -1>(d[1], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, -1, 1, -1>(d[2], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, 1, 1, -1>(d[3], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, -1, -1, 1>(d[4], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, 1, -1, 1>(d[5], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, -1, 1, 1>(d[6], i, h, ld, ax, ay, az, gx, gy, gz);
-    add_end<kNL, kDmg, 1, 1, 1>(d[7], i, h, ld, ax, ay, az, gx, gy, gz);
+    add_end<kNL, kDmg, -1, -1, -1, kVol>(d[0], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, 1, -1, -1, kVol>(d[1], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, -1, 1, -1, kVol>(d[2], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, 1, 1, -1, kVol>(d[3], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, -1, -1, 1, kVol>(d[4], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, 1, -1, 1, kVol>(d[5], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, -1, 1, 1, kVol>(d[6], i, h, ld, ax, ay, az, gx, gy, gz, qi);
+    add_end<kNL, kDmg, 1, 1, 1, kVol>(d[7], i, h, ld, ax, ay, az, gx, gy, gz, qi);
     add_end<kNL, kDmg, 2, 0, 0>(e[0], i, h, l, ax, ay, az, gx, gy, gz);
     add_end<kNL, kDmg, -2, 0, 0>(e[1], i, h, l, ax, ay, az, gx, gy, gz);
     add_end<kNL, kDmg, 0, 2, 0>(e[2], i, h, l, ax, ay, az, gx, gy, gz);
@@ -349,26 +276,31 @@ void for_each_row(const LatticeGrid& g, PerRow&& per_row) {
   }
 }
 
-template <bool kNL, bool kDmg>
-void gather_row(const Lattice& lat, const RowAccess& rows, NodeKind kind, long j, long k,
-                double* fx, double* fy, double* fz) {
+template <bool kNL, bool kDmg, bool kVol>
+void gather_row(const Lattice& lat, const RowAccess& rows, const DilatationLoads* loads,
+                NodeKind kind, long j, long k, double* fx, double* fy, double* fz) {
   if (kind == NodeKind::Corner) {
-    gather_corner_row<kNL, kDmg>(lat, rows, j, k, fx, fy, fz);
+    gather_corner_row<kNL, kDmg, kVol>(lat, rows, loads, j, k, fx, fy, fz);
   } else {
-    gather_centre_row<kNL, kDmg>(lat, rows, j, k, fx, fy, fz);
+    gather_centre_row<kNL, kDmg, kVol>(lat, rows, loads, j, k, fx, fy, fz);
   }
 }
 
-template <bool kNL, bool kDmg>
+// With kVol the bar loads of state.u are computed first, into `loads`.
+template <bool kNL, bool kDmg, bool kVol>
 StepDissipation integrate_step_impl(const Lattice& lat, const NodeCoefficients& cc,
-                                    const NodeCoefficients& zc, State& state, double dt) {
+                                    const NodeCoefficients& zc, State& state, double dt,
+                                    DilatationLoads& loads) {
   const LatticeGrid& g = lat.grid;
+  if constexpr (kVol) {
+    dilatation_loads(lat, state, kNL ? Geometry::Nonlinear : Geometry::Linearised, loads);
+  }
   const RowAccess rows(lat, state.corners.u, state.centres.u, state.damage);
   // One partial sum per row, added in row order afterwards: the same bits
   // whatever the thread count.
   std::vector<StepDissipation> corner_sums(g.corner_rows()), centre_sums(g.centre_rows());
   for_each_row(g, [&](NodeKind kind, long j, long k, long r, double* fx, double* fy, double* fz) {
-    gather_row<kNL, kDmg>(lat, rows, kind, j, k, fx, fy, fz);
+    gather_row<kNL, kDmg, kVol>(lat, rows, &loads, kind, j, k, fx, fy, fz);
     thread_local std::vector<double> own_v_old;  // scratch of update_row
     if (kind == NodeKind::Corner) {
       corner_sums[r] = update_any_row(g.nx + 1, std::size_t(r), g.row_stride, cc, state.corners, dt,
@@ -388,16 +320,20 @@ StepDissipation integrate_step_impl(const Lattice& lat, const NodeCoefficients& 
   return total;
 }
 
-template <bool kNL, bool kDmg>
+template <bool kNL, bool kDmg, bool kVol>
 void internal_forces_impl(const Lattice& lat, const State& state, ForceField& cf, ForceField& zf) {
   const LatticeGrid& g = lat.grid;
   for (int a = 0; a < 3; ++a) {
     cf[a].assign(g.corner_slots(), 0.0);
     zf[a].assign(g.centre_slots(), 0.0);
   }
+  DilatationLoads loads;
+  if constexpr (kVol) {
+    dilatation_loads(lat, state, kNL ? Geometry::Nonlinear : Geometry::Linearised, loads);
+  }
   const RowAccess rows(lat, state.corners.u, state.centres.u, state.damage);
   for_each_row(g, [&](NodeKind kind, long j, long k, long r, double* fx, double* fy, double* fz) {
-    gather_row<kNL, kDmg>(lat, rows, kind, j, k, fx, fy, fz);
+    gather_row<kNL, kDmg, kVol>(lat, rows, &loads, kind, j, k, fx, fy, fz);
     ForceField& out = kind == NodeKind::Corner ? cf : zf;
     const std::size_t n = kind == NodeKind::Corner ? g.nx + 1 : g.nx;
     const std::size_t offset = std::size_t(r) * g.row_stride + 1;
@@ -498,31 +434,48 @@ double bar_energy(const Lattice& lat, const State& state, bool mixed) {
                  : lattice_bar_energy<kNL, false, false>(lat, state);
 }
 
+// The 8 instantiations: geometry x damage x dilatation.
+template <bool kNL, bool kDmg>
+StepDissipation integrate_step_with(const Lattice& lattice, const NodeCoefficients& cc,
+                                    const NodeCoefficients& zc, State& state, double dt,
+                                    DilatationLoads& loads) {
+  return lattice.has_dilatation()
+             ? integrate_step_impl<kNL, kDmg, true>(lattice, cc, zc, state, dt, loads)
+             : integrate_step_impl<kNL, kDmg, false>(lattice, cc, zc, state, dt, loads);
+}
+
+template <bool kNL, bool kDmg>
+void internal_forces_with(const Lattice& lattice, const State& state, ForceField& cf,
+                          ForceField& zf) {
+  lattice.has_dilatation() ? internal_forces_impl<kNL, kDmg, true>(lattice, state, cf, zf)
+                           : internal_forces_impl<kNL, kDmg, false>(lattice, state, cf, zf);
+}
+
 }  // namespace
 
 StepDissipation integrate_step(const Lattice& lattice, const NodeCoefficients& corner_coefficients,
                                const NodeCoefficients& centre_coefficients, State& state, double dt,
-                               Geometry geometry) {
+                               Geometry geometry, DilatationLoads& loads) {
   const bool nl = geometry == Geometry::Nonlinear, damage = state.damage.enabled();
   const auto& cc = corner_coefficients;
   const auto& zc = centre_coefficients;
   if (damage) {
-    return nl ? integrate_step_impl<true, true>(lattice, cc, zc, state, dt)
-              : integrate_step_impl<false, true>(lattice, cc, zc, state, dt);
+    return nl ? integrate_step_with<true, true>(lattice, cc, zc, state, dt, loads)
+              : integrate_step_with<false, true>(lattice, cc, zc, state, dt, loads);
   }
-  return nl ? integrate_step_impl<true, false>(lattice, cc, zc, state, dt)
-            : integrate_step_impl<false, false>(lattice, cc, zc, state, dt);
+  return nl ? integrate_step_with<true, false>(lattice, cc, zc, state, dt, loads)
+            : integrate_step_with<false, false>(lattice, cc, zc, state, dt, loads);
 }
 
 void internal_forces(const Lattice& lattice, const State& state, Geometry geometry,
                      ForceField& corner_forces, ForceField& centre_forces) {
   const bool nl = geometry == Geometry::Nonlinear;
   if (state.damage.enabled()) {
-    nl ? internal_forces_impl<true, true>(lattice, state, corner_forces, centre_forces)
-       : internal_forces_impl<false, true>(lattice, state, corner_forces, centre_forces);
+    nl ? internal_forces_with<true, true>(lattice, state, corner_forces, centre_forces)
+       : internal_forces_with<false, true>(lattice, state, corner_forces, centre_forces);
   } else {
-    nl ? internal_forces_impl<true, false>(lattice, state, corner_forces, centre_forces)
-       : internal_forces_impl<false, false>(lattice, state, corner_forces, centre_forces);
+    nl ? internal_forces_with<true, false>(lattice, state, corner_forces, centre_forces)
+       : internal_forces_with<false, false>(lattice, state, corner_forces, centre_forces);
   }
 }
 
@@ -534,7 +487,7 @@ double elastic_energy(const Lattice& lattice, const State& state, Geometry geome
   }
   total += geometry == Geometry::Nonlinear ? bar_energy<true>(lattice, state, mixed)
                                            : bar_energy<false>(lattice, state, mixed);
-  return total;
+  return total + dilatation_energy(lattice, state, geometry, mixed);
 }
 
 }  // namespace ldem

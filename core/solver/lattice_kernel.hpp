@@ -7,6 +7,7 @@
 #include <array>
 
 #include "lattice/lattice.hpp"
+#include "solver/dilatation.hpp"
 #include "solver/state.hpp"
 
 namespace ldem {
@@ -24,9 +25,10 @@ struct StepDissipation {
 /// into `state.u_next`. Returns the energy the mass-proportional damping
 /// (material and absorbing layer) dissipated in the step.
 /// External loads and prescribed motion are applied afterwards by the caller.
+/// With the dilatation term, `loads` is the step's work array for the bar loads.
 StepDissipation integrate_step(const Lattice& lattice, const NodeCoefficients& corner_coefficients,
                                const NodeCoefficients& centre_coefficients, State& state, double dt,
-                               Geometry geometry);
+                               Geometry geometry, DilatationLoads& loads);
 
 /// Internal nodal forces F_int(u) (N) of displacement `state.u`, into the
 /// given fields (resized to the slot counts).
@@ -34,7 +36,8 @@ void internal_forces(const Lattice& lattice, const State& state, Geometry geomet
                      ForceField& corner_forces, ForceField& centre_forces);
 
 /// Elastic energy (J): sum over bars of k e(u) e(w) / 2, with e the bar
-/// elongation, u = state.u and w = state.u_next when `mixed`, else w = u.
+/// elongation, u = state.u and w = state.u_next when `mixed`, else w = u,
+/// plus the dilatation term's (dilatation_energy).
 /// The mixed form is the one that closes the discrete energy balance exactly.
 double elastic_energy(const Lattice& lattice, const State& state, Geometry geometry, bool mixed);
 

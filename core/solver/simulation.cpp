@@ -129,9 +129,17 @@ void Simulation::compute_step() {
     dashpot_v_old_[i] = state_.corners.v[lattice_.dashpots[i].axis][lattice_.dashpots[i].slot];
   }
   // Damage first: the force sweep of step n uses the secant stiffness at u^n.
+  const bool dilatation_damage = lattice_.has_dilatation() && state_.damage.enabled();
+  if (dilatation_damage) node_tension_ratios(lattice_, state_, ratios_before_damage_);
   ledger_.fracture += update_damage(lattice_, state_, model_.geometry);
-  const StepDissipation dissipated = integrate_step(
-      lattice_, corner_coefficients_, centre_coefficients_, state_, time_step_.dt, model_.geometry);
+  if (dilatation_damage) {
+    // Damaged diagonals soften their nodes' dilatation: energy lost at fixed u.
+    ledger_.fracture +=
+        dilatation_fracture(lattice_, state_, model_.geometry, ratios_before_damage_);
+  }
+  const StepDissipation dissipated =
+      integrate_step(lattice_, corner_coefficients_, centre_coefficients_, state_, time_step_.dt,
+                     model_.geometry, dilatation_loads_);
   ledger_.damping += dissipated.damping;
   ledger_.absorbed += dissipated.absorbed;
   const double t = time();

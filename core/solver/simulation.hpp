@@ -8,6 +8,7 @@
 #include "common/status.hpp"
 #include "lattice/lattice.hpp"
 #include "loads/nodal_loads.hpp"
+#include "solver/dilatation.hpp"
 #include "solver/prepare.hpp"
 #include "solver/state.hpp"
 
@@ -18,7 +19,7 @@ struct EnergyLedger {
   double external_work = 0;  // by forces and prescribed displacements
   double damping = 0;        // dissipated by mass-proportional damping
   double absorbed = 0;       // dissipated by the boundary dashpots and absorbing layer
-  double fracture = 0;       // dissipated by bar damage (SPEC 2.3)
+  double fracture = 0;       // dissipated by bar damage (SPEC 2.3) and the dilatation term's
 };
 
 struct SimulationOptions {
@@ -82,6 +83,8 @@ class Simulation {
   State state_;
   NodeCoefficients corner_coefficients_, centre_coefficients_;
   EnergyLedger ledger_;
+  DilatationLoads dilatation_loads_;        // the kernel's work array
+  NodeTensionRatios ratios_before_damage_;  // the ledger's, with damage and dilatation
   TimeStep time_step_;
   double max_checked_work_ = 0;  // J: the largest |external work| check_stability() saw
   // v^{n-1/2} of the DOFs that loads and dashpots touch, saved before the sweep.

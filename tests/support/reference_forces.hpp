@@ -3,13 +3,19 @@
 // LAMMPS' single() is to its compute()): for every bar, its two end nodes
 // from the lattice coordinates, its length, the force k (l - L0) along it (k
 // the secant stiffness in tension when damaged), added to both ends; then the
-// mirror springs. No rows, no ghosts, no shared helpers with the kernel: only
+// mirror springs. With the dilatation term (docs/poisson.md), first each
+// node's theta = (3 / its diagonal count) sum of its diagonals' strains, then
+// each diagonal's extra axial force (w_a p_a + w_b p_b) / L_d, p = K_v V
+// theta (times the smallest tension ratio of its diagonals in tension).
+// No rows, no ghosts, no shared helpers with the kernel: only
 // the lattice's data (stiffness, tension ratios, springs) and the grid's slot
 // numbering, so that the kernel can be checked against it (lattice_kernel_test).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "lattice/lattice.hpp"
@@ -50,6 +56,82 @@ inline ReferenceForces reference_internal_forces(const Lattice& lattice, const S
   };
   // lattice.hpp: edges corner -> corner + e_axis, centre bars centre ->
   // centre + e_axis, diagonal d centre (i,j,k) -> corner (i+ox, j+oy, k+oz).
+  // Visits every diagonal bar present: f(centre slot, corner slot, family,
+  // strain, bar vector, current bar vector).
+  auto for_each_diagonal = [&](auto&& f) {
+    for (int family = kDiagonal0; family < kBarFamilyCount; ++family) {
+      const int d = family - kDiagonal0;
+      for (std::uint32_t k = 0; k < g.nz; ++k) {
+        for (std::uint32_t j = 0; j < g.ny; ++j) {
+          for (std::uint32_t i = 0; i < g.nx; ++i) {
+            const NodeRef a{NodeKind::Centre, i, j, k};
+            const NodeRef b{NodeKind::Corner, i + (d & 1), j + ((d >> 1) & 1), k + ((d >> 2) & 1)};
+            const std::size_t sa = g.slot(a), sb = g.slot(b);
+            if (lattice.bar_stiffness(family, sa) == 0) continue;
+            const std::array<double, 3> pa = position(a), pb = position(b);
+            std::array<double, 3> x{}, dx{};
+            for (int c = 0; c < 3; ++c) {
+              x[c] = pb[c] - pa[c];
+              dx[c] = x[c] + state.corners.u[c][sb] - state.centres.u[c][sa];
+            }
+            const double l0 = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+            const double strain =
+                geometry == Geometry::Nonlinear
+                    ? (std::sqrt(dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]) - l0) / l0
+                    : ((dx[0] - x[0]) * x[0] + (dx[1] - x[1]) * x[1] + (dx[2] - x[2]) * x[2]) /
+                          (l0 * l0);
+            f(sa, sb, family, strain, x, dx, l0);
+          }
+        }
+      }
+    }
+  };
+  // Per node kind and slot: diagonal count, strain sum, smallest tension ratio.
+  std::array<std::vector<double>, 2> count, strain_sum, ratio, weight, pressure;
+  const bool dilatation = lattice.has_dilatation();
+  if (dilatation) {
+    for (int kind = 0; kind < 2; ++kind) {
+      const std::size_t slots = kind == 0 ? g.corner_slots() : g.centre_slots();
+      count[kind].assign(slots, 0);
+      strain_sum[kind].assign(slots, 0);
+      ratio[kind].assign(slots, 1);
+      weight[kind].assign(slots, 0);
+      pressure[kind].assign(slots, 0);
+    }
+    for_each_diagonal(
+        [&](std::size_t sa, std::size_t sb, int family, double strain, auto&&, auto&&, double) {
+          const double r =
+              state.damage.enabled() ? double(state.damage.tension_ratio[family][sa]) : 1.0;
+          for (const auto& [kind, slot] : {std::pair<int, std::size_t>{1, sa}, {0, sb}}) {
+            count[kind][slot] += 1;
+            strain_sum[kind][slot] += strain;
+            ratio[kind][slot] = std::min(ratio[kind][slot], r);
+          }
+        });
+    for (int kind = 0; kind < 2; ++kind) {
+      const NodeTable& t = kind == 0 ? lattice.corners : lattice.centres;
+      for (std::size_t s = 0; s < count[kind].size(); ++s) {
+        if (count[kind][s] == 0) continue;
+        weight[kind][s] = 3 / count[kind][s];
+        const double theta = weight[kind][s] * strain_sum[kind][s];
+        pressure[kind][s] = t.dilatation_modulus[s] * theta * (theta > 0 ? ratio[kind][s] : 1.0);
+      }
+    }
+    for_each_diagonal(
+        [&](std::size_t sa, std::size_t sb, int, double, auto&& x, auto&& dx, double l0) {
+          const double n = (weight[1][sa] * pressure[1][sa] + weight[0][sb] * pressure[0][sb]) / l0;
+          const double length = geometry == Geometry::Nonlinear
+                                    ? std::sqrt(dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2])
+                                    : l0;
+          for (int c = 0; c < 3; ++c) {
+            const double direction = (geometry == Geometry::Nonlinear ? dx[c] : x[c]) / length;
+            out.centre[sa][c] += n * direction;
+            out.corner[sb][c] -= n * direction;
+          }
+          out.centre_scale[sa] += std::abs(n);
+          out.corner_scale[sb] += std::abs(n);
+        });
+  }
   for (int family = 0; family < kBarFamilyCount; ++family) {
     const bool edge = family <= kEdgeZ, diagonal = family >= kDiagonal0;
     const NodeKind from = edge ? NodeKind::Corner : NodeKind::Centre;

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: Apache-2.0
+// The nodal dilatation term of the dilatation lattice (docs/poisson.md):
+//   U_v = sum_i 1/2 K_v V_i [r_i <theta_i>+^2 + <theta_i>-^2],
+//   theta_i = w_i sum_{diagonals b of i} eps_b,
+// with r_i the smallest tension ratio of the node's diagonals (1 intact). Its
+// force on each diagonal is axial, (q_i + q_j) along the bar, with the bar
+// load q_i = w_i dU_v/dtheta_i / L_d: central forces, an exact potential.
+#pragma once
+
+#include <array>
+
+#include "lattice/lattice.hpp"
+#include "solver/state.hpp"
+
+namespace ldem {
+
+/// N: the bar load q of every node by slot, derived from u each step (no
+/// checkpoint holds it); zero for ghosts and nodes without the term.
+struct DilatationLoads {
+  AlignedVector<double> corner, centre;
+};
+
+/// Per node slot, the smallest tension ratio of its diagonals (1 without damage).
+struct NodeTensionRatios {
+  AlignedVector<float> corner, centre;
+};
+
+/// The bar loads of state.u into `loads` (sized to the slot counts).
+void dilatation_loads(const Lattice& lattice, const State& state, Geometry geometry,
+                      DilatationLoads& loads);
+
+/// J: U_v at state.u, or with `mixed` the form 1/2 K_v V f theta(u) theta(u_next)
+/// (f the tension factor at u) that closes the discrete energy balance, as
+/// the bars' mixed energy does.
+double dilatation_energy(const Lattice& lattice, const State& state, Geometry geometry, bool mixed);
+
+/// The smallest tension ratio of each node's diagonals, from state.damage.
+void node_tension_ratios(const Lattice& lattice, const State& state, NodeTensionRatios& ratios);
+
+/// J: the energy the dilatation term loses at state.u when the nodes' ratios
+/// fall from `before` to those of state.damage: sum 1/2 K_v V <theta>+^2
+/// (r_before - r_after) >= 0, booked as fracture.
+double dilatation_fracture(const Lattice& lattice, const State& state, Geometry geometry,
+                           const NodeTensionRatios& before);
+
+}  // namespace ldem

@@ -142,18 +142,34 @@ double energy_impl(const Lattice& lat, const State& state, bool mixed) {
 }
 
 template <bool kNL>
-double fracture_impl(const Lattice& lat, const State& state, const NodeTensionRatios& before) {
+double fracture_impl(const Lattice& lat, const State& state, const NodeTensionRatios& before,
+                     bool previous) {
   const LatticeGrid& g = lat.grid;
   const RowAccess rows(lat, state.corners.u, state.centres.u, state.damage);
+  const RowAccess prior(lat, state.corners.u_next, state.centres.u_next, state.damage);
   return over_rows<kNL, true, true>(
       lat, rows, [&](NodeKind kind, std::size_t s0, const RowSums& sums) {
         const NodeTable& t = lat.nodes(kind);
+        const std::size_t n = row_length(g, kind);
+        thread_local RowSums at_prior;
+        if (previous) {
+          at_prior.strain.resize(g.row_stride);
+          at_prior.ratio.resize(g.row_stride);
+          const long width = kind == NodeKind::Corner ? long(g.ny) + 1 : long(g.ny);
+          const long row = long((s0 - 1) / g.row_stride);
+          diagonal_sums<kNL, false, true>(lat, prior, kind, row % width, row / width,
+                                          at_prior.strain.data(), at_prior.ratio.data());
+        }
         const float* old = (kind == NodeKind::Corner ? before.corner : before.centre).data() + s0;
         double sum = 0;
-        for (std::size_t i = 0; i < row_length(g, kind); ++i) {
-          const double theta = t.dilatation_weight[s0 + i] * sums.strain[i];
+        for (std::size_t i = 0; i < n; ++i) {
+          const double w = t.dilatation_weight[s0 + i];
+          const double theta = w * sums.strain[i];
+          const double theta_prior = previous ? w * at_prior.strain[i] : theta;
           const double loss = double(old[i]) - double(sums.ratio[i]);
-          if (theta > 0) sum += t.dilatation_modulus[s0 + i] * theta * theta * loss;
+          if (theta > 0 && theta_prior > 0) {
+            sum += t.dilatation_modulus[s0 + i] * theta_prior * theta * loss;
+          }
         }
         return 0.5 * sum;
       });
@@ -199,9 +215,10 @@ void node_tension_ratios(const Lattice& lattice, const State& state, NodeTension
 }
 
 double dilatation_fracture(const Lattice& lattice, const State& state, Geometry geometry,
-                           const NodeTensionRatios& before) {
-  return geometry == Geometry::Nonlinear ? fracture_impl<true>(lattice, state, before)
-                                         : fracture_impl<false>(lattice, state, before);
+                           const NodeTensionRatios& before, bool previous_in_u_next) {
+  return geometry == Geometry::Nonlinear
+             ? fracture_impl<true>(lattice, state, before, previous_in_u_next)
+             : fracture_impl<false>(lattice, state, before, previous_in_u_next);
 }
 
 }  // namespace ldem

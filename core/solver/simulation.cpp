@@ -134,8 +134,8 @@ void Simulation::compute_step() {
   ledger_.fracture += update_damage(lattice_, state_, model_.geometry);
   if (dilatation_damage) {
     // Damaged diagonals soften their nodes' dilatation: energy lost at fixed u.
-    ledger_.fracture +=
-        dilatation_fracture(lattice_, state_, model_.geometry, ratios_before_damage_);
+    ledger_.fracture += dilatation_fracture(lattice_, state_, model_.geometry,
+                                            ratios_before_damage_, previous_in_u_next_);
   }
   const StepDissipation dissipated =
       integrate_step(lattice_, corner_coefficients_, centre_coefficients_, state_, time_step_.dt,
@@ -151,6 +151,7 @@ void Simulation::compute_step() {
 void Simulation::commit_step() {
   state_.corners.swap_positions();
   state_.centres.swap_positions();
+  previous_in_u_next_ = true;
   ++state_.step;
 }
 

@@ -44,7 +44,10 @@ class Simulation {
   const State& state() const { return state_; }
   /// Replaces the dynamic state (initial conditions, or a resumed run); the
   /// arrays must have the lattice's slot counts and zero ghosts.
-  void set_state(State state) { state_ = std::move(state); }
+  void set_state(State state) {
+    state_ = std::move(state);
+    previous_in_u_next_ = false;
+  }
   const EnergyLedger& ledger() const { return ledger_; }
   /// Replaces the ledger's integrals (a resumed run).
   void set_ledger(const EnergyLedger& ledger) { ledger_ = ledger; }
@@ -85,6 +88,7 @@ class Simulation {
   EnergyLedger ledger_;
   DilatationLoads dilatation_loads_;        // the kernel's work array
   NodeTensionRatios ratios_before_damage_;  // the ledger's, with damage and dilatation
+  bool previous_in_u_next_ = false;         // whether state_.u_next holds u^{n-1}
   TimeStep time_step_;
   double max_checked_work_ = 0;  // J: the largest |external work| check_stability() saw
   // v^{n-1/2} of the DOFs that loads and dashpots touch, saved before the sweep.

@@ -98,6 +98,25 @@ TEST(ValidateDamage, WarnsWhenCellsAreTooLargeForTheCharacteristicLength) {
   EXPECT_TRUE(warned);
 }
 
+TEST(ValidateDamage, PoissonRatioBelowAQuarterWithDamageNamesTheFieldAndTheWayOut) {
+  // The dilatation lattice's modulus lambda - mu is negative below 1/4:
+  // elastic it is stable, with damage it is refused (docs/poisson.md).
+  v1::Scenario s = with_damage();
+  s.mutable_materials(0)->set_poisson_ratio(0.2);
+  const Result<Model> refused = validate(s);
+  EXPECT_TRUE(has_violation(refused, "materials[0].poisson_ratio", "below 0.25 with damage"))
+      << problems(refused);
+  EXPECT_TRUE(has_violation(refused, "materials[0].poisson_ratio", "POISSON_MODEL_BARS_ONLY"));
+  s.mutable_materials(0)->set_poisson_model(v1::POISSON_MODEL_BARS_ONLY);
+  EXPECT_TRUE(validate(s).ok()) << problems(validate(s));
+  s.mutable_materials(0)->set_poisson_model(v1::POISSON_MODEL_DILATATION);
+  s.mutable_materials(0)->set_poisson_ratio(0.35);
+  EXPECT_TRUE(validate(s).ok()) << problems(validate(s));
+  s.mutable_materials(0)->clear_damage();
+  s.mutable_materials(0)->set_poisson_ratio(0.1);
+  EXPECT_TRUE(validate(s).ok()) << problems(validate(s));
+}
+
 TEST(ValidateDamage, BadParametersNameTheirField) {
   const std::string base = "materials[0].damage.";
   auto check = [&](auto mutate, const std::string& field, const std::string& text) {

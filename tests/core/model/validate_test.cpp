@@ -189,15 +189,37 @@ TEST(Validate, FixedStepBelowTheLimitIsUsed) {
   EXPECT_GT(m->report.dt_limit, 1e-4);
 }
 
-TEST(Validate, PoissonRatioOtherThanAQuarterWarnsOfTheShearError) {
+TEST(Validate, PoissonRatioOtherThanAQuarterIsIsotropicByDefault) {
+  // The dilatation lattice (docs/poisson.md): no anisotropy warning, and the
+  // report says the lattice is isotropic.
   v1::Scenario s = small_valid();
-  s.mutable_materials(0)->set_poisson_ratio(0.3);
+  s.mutable_materials(0)->set_poisson_ratio(0.45);
   const Result<Model> m = checked(s);
   ASSERT_TRUE(m.ok()) << m.status().to_string();
+  EXPECT_TRUE(m->materials[0].has_dilatation());
+  EXPECT_FALSE(has_warning_containing(m.value(), "isotropic only"));
+  EXPECT_NE(format_report(m.value()).find("lattice: isotropic (bars + nodal dilatation term)"),
+            std::string::npos)
+      << format_report(m.value());
+}
+
+TEST(Validate, BarsOnlyLatticeWarnsOfTheShearError) {
+  v1::Scenario s = small_valid();
+  s.mutable_materials(0)->set_poisson_ratio(0.3);
+  s.mutable_materials(0)->set_poisson_model(v1::POISSON_MODEL_BARS_ONLY);
+  const Result<Model> m = checked(s);
+  ASSERT_TRUE(m.ok()) << m.status().to_string();
+  EXPECT_FALSE(m->materials[0].has_dilatation());
   // SPEC 4: C44 / mu = 2 nu / (1 - 2 nu) = 1.5, S waves sqrt(1.5) = 1.22 times too fast.
   EXPECT_TRUE(has_warning_containing(m.value(), "materials[0] (soil): nu = 0.30"));
   EXPECT_TRUE(has_warning_containing(m.value(), "shear modulus along the axes is 1.50x"));
   EXPECT_TRUE(has_warning_containing(m.value(), "S waves 22% too fast"));
+  // The report's direction speeds: v_S[100] = sqrt(lambda / rho) = 1.22 v_S.
+  const double v_s = m->materials[0].s_wave_speed();
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "v_S = %.2f along [100]", v_s * std::sqrt(1.5));
+  EXPECT_NE(format_report(m.value()).find(expected), std::string::npos)
+      << expected << "\n" << format_report(m.value());
 }
 
 TEST(Validate, CoarseCellsWarnBelowEightCellsPerWavelength) {
@@ -338,6 +360,18 @@ const InvalidCase kInvalidCases[] = {
     {"PoissonRatioNegative",
      [](v1::Scenario& s) { s.mutable_materials(0)->set_poisson_ratio(-0.2); },
      "materials[0].poisson_ratio"},
+    {"PoissonRatioAboveTheDilatationLatticesRange",
+     [](v1::Scenario& s) { s.mutable_materials(0)->set_poisson_ratio(0.46); },
+     "materials[0].poisson_ratio"},
+    {"PoissonRatioZeroOnTheBarsOnlyLattice",
+     [](v1::Scenario& s) {
+       s.mutable_materials(0)->set_poisson_ratio(0);
+       s.mutable_materials(0)->set_poisson_model(v1::POISSON_MODEL_BARS_ONLY);
+     },
+     "materials[0].poisson_ratio"},
+    {"UnknownPoissonModel",
+     [](v1::Scenario& s) { s.mutable_materials(0)->set_poisson_model(v1::PoissonModel(9)); },
+     "materials[0].poisson_model"},
     {"ZeroYoungModulus", [](v1::Scenario& s) { s.mutable_materials(0)->set_young_modulus(0); },
      "materials[0].young_modulus"},
     {"NegativeDensity", [](v1::Scenario& s) { s.mutable_materials(0)->set_density(-1); },

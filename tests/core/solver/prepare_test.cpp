@@ -86,7 +86,8 @@ TEST(Prepare, TheReportGetsTheTimeStepAndTheLatticesWarningsAfterTheOthers) {
   *e->mutable_time_function() = s.excitations(0).time_function();
   e->mutable_point_force()->mutable_point()->set_z(1);  // (0, 0, 1), held in x
   e->mutable_point_force()->set_axis(v1::AXIS_X);
-  s.mutable_materials(0)->set_poisson_ratio(0.3);  // a warning validate() gives
+  s.mutable_materials(0)->set_poisson_ratio(0.3);  // with bars only, a warning validate() gives
+  s.mutable_materials(0)->set_poisson_model(v1::POISSON_MODEL_BARS_ONLY);
   const Model m = validated(s);
   ASSERT_EQ(m.report.warnings.size(), 1u);
   const Result<Prepared> p = prepare(m);

@@ -218,8 +218,8 @@ TEST(Validate, BarsOnlyLatticeWarnsOfTheShearError) {
   const double v_s = m->materials[0].s_wave_speed();
   char expected[64];
   std::snprintf(expected, sizeof expected, "v_S = %.2f along [100]", v_s * std::sqrt(1.5));
-  EXPECT_NE(format_report(m.value()).find(expected), std::string::npos)
-      << expected << "\n" << format_report(m.value());
+  EXPECT_NE(format_report(m.value()).find(expected), std::string::npos) << expected << "\n"
+                                                                        << format_report(m.value());
 }
 
 TEST(Validate, CoarseCellsWarnBelowEightCellsPerWavelength) {

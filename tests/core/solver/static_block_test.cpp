@@ -114,11 +114,11 @@ struct Moduli {
 // A whole block rather than an octant with symmetry faces keeps this test
 // independent of those faces (symmetry_test.cpp checks them; a 6 x 6 x 10
 // octant gives the whole 12 x 12 x 20 block's E -4.6 % and nu +4.0 %).
-Moduli stretch_block(std::uint32_t n) {
+Moduli stretch_block(std::uint32_t n, double poisson_ratio = 0.25) {
   const std::uint32_t nx = n, ny = n, nz = 2 * n;
   constexpr double l = 0.5, sigma = 1e6;  // m, Pa of tension
   const double width = nx * l, height = nz * l;
-  Model m = testing::box_model(nx, ny, nz, l);
+  Model m = testing::box_model(nx, ny, nz, l, 0.33e9, poisson_ratio);
   auto support = [&m](Vec3 p, std::array<bool, 3> fixed) {
     m.constraints.push_back({false, {p, p}, fixed});
   };
@@ -217,6 +217,22 @@ TEST(StaticBlock, UniaxialTensionRecoversYoungsModulusWithinOnePercentAndPoisson
               100 * (nu_bulk / ground.poisson_ratio - 1));
   EXPECT_NEAR(e_bulk / ground.young_modulus, 1.0, 0.01);
   EXPECT_NEAR(nu_bulk / ground.poisson_ratio, 1.0, 0.02);
+}
+
+TEST(StaticBlock, DilatationLatticeRecoversYoungsModulusAndPoissonsRatioForSoils) {
+  // The same extrapolation for the dilatation lattice (docs/poisson.md) at
+  // nu = 0.3 and 0.45: the bulk lattice is exactly isotropic
+  // (dilatation_test), so what is left is the skin's higher-order remainder.
+  omp_set_num_threads(1);
+  for (const double nu : {0.3, 0.45}) {
+    const Moduli small = stretch_block(6, nu), large = stretch_block(12, nu);
+    const double e_bulk = 2 * large.young_modulus - small.young_modulus;
+    const double nu_bulk = 2 * large.poisson_ratio - small.poisson_ratio;
+    std::printf("nu %.2f, extrapolated: E %.5g Pa (%+.2f %%), nu %.5f (%+.2f %%)\n", nu, e_bulk,
+                100 * (e_bulk / 0.33e9 - 1), nu_bulk, 100 * (nu_bulk / nu - 1));
+    EXPECT_NEAR(e_bulk / 0.33e9, 1.0, 0.01) << nu;
+    EXPECT_NEAR(nu_bulk / nu, 1.0, 0.02) << nu;
+  }
 }
 
 }  // namespace

@@ -35,8 +35,8 @@ RunOutcome run_in_memory(const Model& m) {
 // A 2 x 2 x 240 column, fixed at the bottom, every step probed. The Ricker
 // wavelet's peak frequency puts 40 cells in a wavelength of the wave under
 // test (P or S); its highest significant frequency (2.5 f) still has 16.
-Model column(bool shear, double* peak_frequency) {
-  Model m = testing::box_model(2, 2, kCells, kCell);
+Model column(bool shear, double poisson_ratio, double* peak_frequency) {
+  Model m = testing::box_model(2, 2, kCells, kCell, 0.33e9, poisson_ratio);
   m.faces[int(Face::ZMin)] = BoundaryKind::Fixed;
   const double speed = shear ? m.materials[0].s_wave_speed() : m.materials[0].p_wave_speed();
   *peak_frequency = speed / (40 * kCell);
@@ -99,9 +99,9 @@ double measured_speed(const RunOutcome& out, int axis, double dt) {
 // So 1 % is five to ten times the deviation expected.
 constexpr double kSpeedTolerance = 0.01;
 
-TEST(PlaneWaves, PWaveSpeedInALaterallyConstrainedColumnMatchesEq14WithinOnePercent) {
+void p_wave(double nu) {
   double f = 0;
-  Model m = column(false, &f);
+  Model m = column(false, nu, &f);
   const double v_p = m.materials[0].p_wave_speed();
   // Symmetry sides: every node of a z plane moves alike (a plane P wave).
   for (Face face : {Face::XMin, Face::XMax, Face::YMin, Face::YMax}) {
@@ -115,8 +115,10 @@ TEST(PlaneWaves, PWaveSpeedInALaterallyConstrainedColumnMatchesEq14WithinOnePerc
   ASSERT_EQ(out.records.probes.size(), 2u);
 
   const double v = measured_speed(out, 2, out.info.dt);
-  std::printf("P: measured %.3f m/s, Eq. 14 %.3f m/s, relative %.2e (dt %.3e s, f %.2f Hz)\n", v,
-              v_p, v / v_p - 1, out.info.dt, f);
+  std::printf(
+      "P, nu %.2f: measured %.3f m/s, Eq. 14 %.3f m/s, relative %.2e (dt %.3e s, f %.2f "
+      "Hz)\n",
+      nu, v, v_p, v / v_p - 1, out.info.dt, f);
   EXPECT_NEAR(v / v_p, 1.0, kSpeedTolerance);
 
   // The set-up is clean: no lateral motion at either probe (symmetric bar
@@ -131,7 +133,7 @@ TEST(PlaneWaves, PWaveSpeedInALaterallyConstrainedColumnMatchesEq14WithinOnePerc
   }
 }
 
-TEST(PlaneWaves, SWaveSpeedInAColumnHeldToShearMotionMatchesEq15WithinOnePercent) {
+void s_wave(double nu) {
   // A plane S wave along z polarised in x: u_x(z, t), u_y = u_z = 0. No face
   // kind gives it (a symmetry face holds u_x on the x faces; a free x face
   // feels the sigma_zx traction and bends). In an infinite lattice the
@@ -140,7 +142,7 @@ TEST(PlaneWaves, SWaveSpeedInAColumnHeldToShearMotionMatchesEq15WithinOnePercent
   // sides the half masses of the face nodes then meet exactly their half sets
   // of bars, and the motion stays uniform across the section (checked below).
   double f = 0;
-  Model m = column(true, &f);
+  Model m = column(true, nu, &f);
   const double v_s = m.materials[0].s_wave_speed();
   m.constraints.push_back({true, {}, {false, true, true}});
   // Linearised: Eq. 15 is a small-strain statement, and with nonlinear bars
@@ -162,8 +164,10 @@ TEST(PlaneWaves, SWaveSpeedInAColumnHeldToShearMotionMatchesEq15WithinOnePercent
   ASSERT_EQ(out.records.probes.size(), 3u);
 
   const double v = measured_speed(out, 0, out.info.dt);
-  std::printf("S: measured %.3f m/s, Eq. 15 %.3f m/s, relative %.2e (dt %.3e s, f %.2f Hz)\n", v,
-              v_s, v / v_s - 1, out.info.dt, f);
+  std::printf(
+      "S, nu %.2f: measured %.3f m/s, Eq. 15 %.3f m/s, relative %.2e (dt %.3e s, f %.2f "
+      "Hz)\n",
+      nu, v, v_s, v / v_s - 1, out.info.dt, f);
   EXPECT_NEAR(v / v_s, 1.0, kSpeedTolerance);
 
   // Plane motion: the face node moves with the axis node to round-off.
@@ -175,11 +179,27 @@ TEST(PlaneWaves, SWaveSpeedInAColumnHeldToShearMotionMatchesEq15WithinOnePercent
   }
   std::printf("S: max |u_x(face) - u_x(axis)| / max |u_x| = %.2e\n", worst / max_abs(axis));
   EXPECT_GT(max_abs(axis), 0);
-  EXPECT_LE(worst, 1e-12 * max_abs(axis));
+  // With the dilatation term a face node's theta is one-sided: its four
+  // diagonals all point into the body, so they add the second difference of
+  // u_x(z) instead of cancelling it as the eight of an interior node do; the
+  // section stays uniform only to O((k h)^2) (measured 3e-4 and 7e-4 of the
+  // amplitude at nu = 0.3 and 0.45). Bars alone keep it to round-off.
+  const double uniformity = nu == 0.25 ? 1e-12 : 2e-3;
+  EXPECT_LE(worst, uniformity * max_abs(axis));
   for (const ProbeRecord& p : out.records.probes) {
     EXPECT_EQ(max_abs(component(p, 1)), 0.0) << p.name;
     EXPECT_EQ(max_abs(component(p, 2)), 0.0) << p.name;
   }
+}
+
+// nu = 0.25 is the paper's lattice; 0.3 and 0.45 the dilatation lattice
+// (docs/poisson.md), whose [100] speeds are the continuum's as well.
+TEST(PlaneWaves, PWaveSpeedInALaterallyConstrainedColumnMatchesEq14WithinOnePercent) {
+  for (const double nu : {0.25, 0.3, 0.45}) p_wave(nu);
+}
+
+TEST(PlaneWaves, SWaveSpeedInAColumnHeldToShearMotionMatchesEq15WithinOnePercent) {
+  for (const double nu : {0.25, 0.3, 0.45}) s_wave(nu);
 }
 
 }  // namespace

@@ -157,13 +157,7 @@ TEST(EnergyBalance, ForceOnAPrescribedDofKeepsTheLedgerClosed) {
   EXPECT_LT(max_relative_residual(out.records.energy), 1e-12);
 }
 
-TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
-  Model m = loaded_block(Geometry::Nonlinear);
-  m.faces[int(Face::XMax)] = BoundaryKind::Absorbing;
-  m.materials[0].damping_ratio = 0.02;
-  m.reference_frequency = 50;
-  m.outputs.probes.push_back({"a", {3.0, 1.5, 3.5}});
-  m.outputs.probe_interval = 0;
+void expect_same_bits_on_one_and_two_threads(const Model& m) {
   const RunOutcome one = run_in_memory(m, 1);
   const RunOutcome two = run_in_memory(m, 2);
   ASSERT_EQ(one.records.probes[0].displacement.size(), two.records.probes[0].displacement.size());
@@ -172,7 +166,33 @@ TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
                            one.records.probes[0].displacement.size() * 3 * sizeof(double)));
   EXPECT_EQ(0, std::memcmp(one.records.energy.elastic.data(), two.records.energy.elastic.data(),
                            one.records.energy.size() * sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(one.records.energy.fracture.data(), two.records.energy.fracture.data(),
+                           one.records.energy.size() * sizeof(double)));
   omp_set_num_threads(omp_get_num_procs());
+}
+
+Model determinism_block() {
+  Model m = loaded_block(Geometry::Nonlinear);
+  m.faces[int(Face::XMax)] = BoundaryKind::Absorbing;
+  m.materials[0].damping_ratio = 0.02;
+  m.reference_frequency = 50;
+  m.outputs.probes.push_back({"a", {3.0, 1.5, 3.5}});
+  m.outputs.probe_interval = 0;
+  return m;
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
+  expect_same_bits_on_one_and_two_threads(determinism_block());
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveTheSameBitsWithTheDilatationTermAndDamage) {
+  Model m = determinism_block();
+  m.materials[0].poisson_ratio = 0.4;
+  // Weak bars, so that the pulses damage them and the nodes' ratios fall.
+  m.materials[0].damage = DamageModel{0.05, 0.3, 1.0, {0.5, 0.5, 0.5}, 5};
+  expect_same_bits_on_one_and_two_threads(m);
+  const RunOutcome out = run_in_memory(m, 2);
+  EXPECT_GT(out.records.energy.fracture.back(), 0);
 }
 
 }  // namespace

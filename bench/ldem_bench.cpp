@@ -33,6 +33,7 @@
 #include "reference_kernel.hpp"
 #include "run/run.hpp"
 #include "solver/simulation.hpp"
+#include "solver/stable_step.hpp"
 
 namespace {
 
@@ -42,7 +43,10 @@ using ldem::Model;
 struct Case {
   std::string lattice;  // sim1, sim1x10, size-N
   std::uint32_t nx, ny, nz;
-  std::string variant;  // elastic-nonlinear, elastic-linear, damage, e2e-stable-dt, e2e-paper-dt
+  // elastic-nonlinear, elastic-linear, damage, e2e-stable-dt, e2e-paper-dt; a kernel
+  // variant ending in -nu035 has nu = 0.35, so the dilatation term (docs/poisson.md),
+  // in -nu035-bars the bars-only lattice at that nu (the paper's, same work per step).
+  std::string variant;
   int threads;
   int steps;
 };
@@ -55,11 +59,12 @@ double peak_rss_bytes() {
 
 // Simulation 1's faces on a box of the given cells (L = 0.5 m, dense sand).
 // With `damage`, the ground has Section 4's damage law and G_f field (SPEC 3).
-Model sim1_like(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz, bool linear, bool damage) {
+Model sim1_like(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz, bool linear, bool damage,
+                double poisson_ratio = 0.25) {
   Model m;
   m.name = "bench";
   m.domain = {{0, 0, 0}, nx, ny, nz, 0.5};
-  m.materials.push_back({"ground", 0.33e9, 0.25, 1750, 0.0});
+  m.materials.push_back({"ground", 0.33e9, poisson_ratio, 1750, 0.0});
   if (damage) m.materials[0].damage = ldem::DamageModel{50, 0.8, 6.73, {0.5, 0.5, 0.5}, 1};
   m.cell_material.assign(std::size_t(nx) * ny * nz, 0);
   using ldem::BoundaryKind;
@@ -89,15 +94,23 @@ ldem::Prepared sim1_like_prepared(const Model& m) {
   return p;
 }
 
+// With `dt_limit` (s, the lattice's stable step), also the simulated time per
+// second at that step: the dilatation term enlarges the step.
 void print_kernel_record(const Case& c, std::uint64_t nodes, std::uint64_t bars,
-                         double seconds_per_step, double resident_bytes) {
+                         double seconds_per_step, double resident_bytes, double dt_limit = 0) {
+  char extra[96] = "";
+  if (dt_limit > 0) {
+    std::snprintf(extra, sizeof extra,
+                  ", \"dt_limit\": %.6g, \"simulated_seconds_per_second\": %.6g", dt_limit,
+                  dt_limit / seconds_per_step);
+  }
   std::printf(
       "{\"lattice\": \"%s\", \"variant\": \"%s\", \"threads\": %d, \"nodes\": %llu, \"bars\": "
       "%llu, \"steps\": %d, \"seconds_per_step\": %.6g, \"bar_updates_per_second\": %.6g, "
-      "\"bytes_per_node\": %.1f}\n",
+      "\"bytes_per_node\": %.1f%s}\n",
       c.lattice.c_str(), c.variant.c_str(), c.threads, static_cast<unsigned long long>(nodes),
       static_cast<unsigned long long>(bars), c.steps * 5, seconds_per_step,
-      double(bars) / seconds_per_step, resident_bytes / double(nodes));
+      double(bars) / seconds_per_step, resident_bytes / double(nodes), extra);
 }
 
 // The hand-tuned anchor on the same cells (reference_kernel.hpp).
@@ -109,8 +122,19 @@ void run_reference_case(const Case& c) {
 
 // Times the step loop: median seconds per step over repetitions.
 void run_kernel_case(const Case& c) {
-  Model m = sim1_like(c.nx, c.ny, c.nz, c.variant == "elastic-linear", c.variant == "damage");
-  auto sim = ldem::Simulation::create(m, sim1_like_prepared(m), {c.threads});
+  const std::size_t suffix = c.variant.find("-nu035");
+  const bool nu035 = suffix != std::string::npos;
+  const std::string base = nu035 ? c.variant.substr(0, suffix) : c.variant;
+  Model m = sim1_like(c.nx, c.ny, c.nz, base == "elastic-linear", base == "damage",
+                      nu035 ? 0.35 : 0.25);
+  m.materials[0].dilatation_lattice = !c.variant.ends_with("-bars");
+  ldem::Prepared prepared = sim1_like_prepared(m);
+  // The real limit only for the elastic pairs compared per simulated second.
+  const double dt_limit =
+      base == "elastic-nonlinear" && c.lattice == "sim1"
+          ? ldem::estimate_stability(prepared.lattice).dt_limit
+          : 0.0;
+  auto sim = ldem::Simulation::create(m, std::move(prepared), {c.threads});
   if (!sim.ok()) {
     std::fprintf(stderr, "%s\n", sim.status().to_string().c_str());
     std::exit(1);
@@ -131,7 +155,7 @@ void run_kernel_case(const Case& c) {
   }
   std::sort(per_step.begin(), per_step.end());
   print_kernel_record(c, m.report.nodes, m.report.bars, per_step[per_step.size() / 2],
-                      peak_rss_bytes());
+                      peak_rss_bytes(), dt_limit);
 }
 
 // Simulation 1 end to end: load, validate, run, write the result file.
@@ -295,7 +319,9 @@ int main(int argc, char** argv) {
         cases.push_back({"tiny", 20, 4, 10, v, t, 5});
     }
   } else {
-    for (const char* v : {"reference-nonlinear", "elastic-nonlinear", "elastic-linear", "damage"}) {
+    for (const char* v : {"reference-nonlinear", "elastic-nonlinear", "elastic-nonlinear-nu035",
+                          "elastic-nonlinear-nu035-bars", "elastic-linear", "damage",
+                          "damage-nu035"}) {
       for (int t : thread_counts) {
         cases.push_back({"sim1", 240, 5, 48, v, t, 20});
         cases.push_back({"sim1x10", 240, 50, 48, v, t, 3});

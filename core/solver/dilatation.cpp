@@ -9,7 +9,6 @@
 #include <cmath>
 #include <vector>
 
-#include "solver/bar_elongation.hpp"
 #include "solver/lattice_rows.hpp"
 
 namespace ldem {
@@ -32,7 +31,7 @@ void diagonal_sums(const Lattice& lat, const RowAccess& rows, NodeKind kind, lon
                    double* __restrict strain_sum, float* __restrict ratio) {
   const bool corner = kind == NodeKind::Corner;
   const std::size_t n = corner ? lat.grid.nx + 1 : lat.grid.nx;
-  const double h = 0.5 * lat.cell_size, ld = std::sqrt(3.0) * h;
+  const double h = 0.5 * lat.cell_size;
   Ends d[8];
   if (corner) {
     corner_diagonals(lat, rows, j, k, nullptr, d);
@@ -41,23 +40,39 @@ void diagonal_sums(const Lattice& lat, const RowAccess& rows, NodeKind kind, lon
   }
   const Row self = shift(corner ? rows.corner(j, k) : rows.centre(j, k), 1);
   const double sign = corner ? h : -h;
-  for (std::size_t i = 0; i < n; ++i) {
-    double sum = 0;
-    float smallest = 1;
-#pragma GCC unroll 8
-    for (int D = 0; D < 8; ++D) {
-      const bool present = d[D].k[i] != 0.0f;
-      if constexpr (kStrains) {
-        const double e = bar_strain<kNL>(sign * kCornerSign[D][0], sign * kCornerSign[D][1],
-                                         sign * kCornerSign[D][2], ld, d[D].b.x[i] - self.x[i],
-                                         d[D].b.y[i] - self.y[i], d[D].b.z[i] - self.z[i]);
-        sum += present ? e : 0.0;
+  // One vectorised sweep of the row per diagonal; the row stays in L1.
+  if constexpr (kStrains) std::fill_n(strain_sum, n, 0.0);
+  if constexpr (kDmg) std::fill_n(ratio, n, 1.0f);
+  for (int D = 0; D < 8; ++D) {
+    const float* __restrict present = d[D].k;
+    const float* __restrict tension = d[D].w;
+    const double *__restrict bx = d[D].b.x, *__restrict by = d[D].b.y, *__restrict bz = d[D].b.z;
+    const double *__restrict ax = self.x, *__restrict ay = self.y, *__restrict az = self.z;
+    const double x0 = sign * kCornerSign[D][0], x1 = sign * kCornerSign[D][1],
+                 x2 = sign * kCornerSign[D][2];
+    if constexpr (kStrains) {
+#pragma omp simd
+      for (std::size_t i = 0; i < n; ++i) {
+        // L_d^2 times the Green strain (l^2 - L_d^2) / (2 L_d^2): X.du + du.du / 2,
+        // its linear part X.du when linearised.
+        const double dux = bx[i] - ax[i], duy = by[i] - ay[i], duz = bz[i] - az[i];
+        double e = x0 * dux + x1 * duy + x2 * duz;
+        if constexpr (kNL) e += 0.5 * (dux * dux + duy * duy + duz * duz);
+        strain_sum[i] += present[i] != 0.0f ? e : 0.0;
       }
-      if constexpr (kDmg) smallest = present ? std::min(smallest, d[D].w[i]) : smallest;
     }
-    if constexpr (kStrains) strain_sum[i] = sum;
-    ratio[i] = smallest;
+    if constexpr (kDmg) {
+#pragma omp simd
+      for (std::size_t i = 0; i < n; ++i) {
+        ratio[i] = present[i] != 0.0f ? std::min(ratio[i], tension[i]) : ratio[i];
+      }
+    }
   }
+  if constexpr (kStrains) {
+    const double inv_ld_sq = 1 / (3 * h * h);
+    for (std::size_t i = 0; i < n; ++i) strain_sum[i] *= inv_ld_sq;
+  }
+  if constexpr (!kDmg) std::fill_n(ratio, n, 1.0f);
 }
 
 // Runs per_row(kind, j, k, slot of node 0, sums) over every row of both node
@@ -96,7 +111,7 @@ void loads_impl(const Lattice& lat, const State& state, DilatationLoads& loads) 
   loads.corner.resize(g.corner_slots(), 0.0);
   loads.centre.resize(g.centre_slots(), 0.0);
   const RowAccess rows(lat, state.corners.u, state.centres.u, state.damage);
-  const double inv_ld = 1 / (std::sqrt(3.0) * 0.5 * lat.cell_size);
+  const double inv_ld_sq = 1 / (0.75 * lat.cell_size * lat.cell_size);
   over_rows<kNL, kDmg, true>(lat, rows, [&](NodeKind kind, std::size_t s0, const RowSums& sums) {
     const NodeTable& t = lat.nodes(kind);
     double* __restrict q = (kind == NodeKind::Corner ? loads.corner : loads.centre).data() + s0;
@@ -105,7 +120,7 @@ void loads_impl(const Lattice& lat, const State& state, DilatationLoads& loads) 
     for (std::size_t i = 0; i < row_length(g, kind); ++i) {
       const double theta = w[i] * sums.strain[i];
       const double pressure = kv[i] * (theta > 0 ? double(sums.ratio[i]) * theta : theta);
-      q[i] = w[i] * pressure * inv_ld;
+      q[i] = w[i] * pressure * inv_ld_sq;
     }
     return 0.0;
   });

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // The nodal dilatation term of the dilatation lattice (docs/poisson.md):
 //   U_v = sum_i 1/2 K_v V_i [r_i <theta_i>+^2 + <theta_i>-^2],
-//   theta_i = w_i sum_{diagonals b of i} eps_b,
-// with r_i the smallest tension ratio of the node's diagonals (1 intact). Its
-// force on each diagonal is axial, (q_i + q_j) along the bar, with the bar
-// load q_i = w_i dU_v/dtheta_i / L_d: central forces, an exact potential.
+//   theta_i = w_i sum_{diagonals b of i} E_b,  E_b = (l_b^2 - L_d^2) / (2 L_d^2),
+// with r_i the smallest tension ratio of the node's diagonals (1 intact) and
+// E_b the bar's Green strain (its linear part when linearised; to first order
+// the engineering strain, and it needs no square root or division). Its force
+// on each diagonal is (q_i + q_j) d_b along the current bar vector d_b, with
+// the bar load q_i = w_i dU_v/dtheta_i / L_d^2: central forces, an exact potential.
 #pragma once
 
 #include <array>

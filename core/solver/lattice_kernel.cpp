@@ -28,7 +28,7 @@ namespace {
 // With damage, a bar in tension has the secant stiffness w k (bar_law.hpp);
 // the sign test uses operands that are exact negations at the two ends, so
 // both ends agree. With kDilatation, q is the sum of the two ends' bar
-// loads (dilatation.hpp), an axial force of its own along the bar.
+// loads (dilatation.hpp): the force q d along the current bar (q X linearised).
 template <bool kNonlinear, bool kDamage, bool kDilatation, int SX, int SY, int SZ>
 inline void add_bar_end(double kb, double w, double h, double l0, double inv_l0_sq, double q,
                         double ax, double ay, double az, double bx, double by, double bz,
@@ -41,12 +41,8 @@ inline void add_bar_end(double kb, double w, double h, double l0, double inv_l0_
     const double stretch =
         2.0 * (x0 * dux + x1 * duy + x2 * duz) + (dux * dux + duy * duy + duz * duz);
     if constexpr (kDamage) kb *= stretch > 0 ? w : 1.0;
-    double s;
-    if constexpr (kDilatation) {
-      s = (kb * stretch / (l + l0) + q) / l;
-    } else {
-      s = kb * stretch / ((l + l0) * l);
-    }
+    double s = kb * stretch / ((l + l0) * l);
+    if constexpr (kDilatation) s += q;
     fx += s * dx;
     fy += s * dy;
     fz += s * dz;
@@ -54,7 +50,7 @@ inline void add_bar_end(double kb, double w, double h, double l0, double inv_l0_
     const double projection = x0 * dux + x1 * duy + x2 * duz;
     if constexpr (kDamage) kb *= projection > 0 ? w : 1.0;
     double s = kb * projection * inv_l0_sq;
-    if constexpr (kDilatation) s += q / l0;
+    if constexpr (kDilatation) s += q;
     fx += s * x0;
     fy += s * x1;
     fz += s * x2;

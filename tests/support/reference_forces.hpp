@@ -4,9 +4,9 @@
 // from the lattice coordinates, its length, the force k (l - L0) along it (k
 // the secant stiffness in tension when damaged), added to both ends; then the
 // mirror springs. With the dilatation term (docs/poisson.md), first each
-// node's theta = (3 / its diagonal count) sum of its diagonals' strains, then
-// each diagonal's extra axial force (w_a p_a + w_b p_b) / L_d, p = K_v V
-// theta (times the smallest tension ratio of its diagonals in tension).
+// node's theta = (3 / its diagonal count) sum of its diagonals' Green
+// strains, then each diagonal's extra axial force (w_a p_a + w_b p_b) d / L_d^2,
+// p = K_v V theta (times the smallest tension ratio of its diagonals in tension).
 // No rows, no ghosts, no shared helpers with the kernel: only
 // the lattice's data (stiffness, tension ratios, springs) and the grid's slot
 // numbering, so that the kernel can be checked against it (lattice_kernel_test).
@@ -75,9 +75,10 @@ inline ReferenceForces reference_internal_forces(const Lattice& lattice, const S
               dx[c] = x[c] + state.corners.u[c][sb] - state.centres.u[c][sa];
             }
             const double l0 = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+            // Green strain (l^2 - L0^2) / (2 L0^2), or its linear part.
             const double strain =
                 geometry == Geometry::Nonlinear
-                    ? (std::sqrt(dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]) - l0) / l0
+                    ? (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2] - l0 * l0) / (2 * l0 * l0)
                     : ((dx[0] - x[0]) * x[0] + (dx[1] - x[1]) * x[1] + (dx[2] - x[2]) * x[2]) /
                           (l0 * l0);
             f(sa, sb, family, strain, x, dx, l0);
@@ -119,17 +120,18 @@ inline ReferenceForces reference_internal_forces(const Lattice& lattice, const S
     }
     for_each_diagonal(
         [&](std::size_t sa, std::size_t sb, int, double, auto&& x, auto&& dx, double l0) {
-          const double n = (weight[1][sa] * pressure[1][sa] + weight[0][sb] * pressure[0][sb]) / l0;
-          const double length = geometry == Geometry::Nonlinear
-                                    ? std::sqrt(dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2])
-                                    : l0;
+          // dE/dx_b = d / L0^2 (X / L0^2 linearised).
+          const double n =
+              (weight[1][sa] * pressure[1][sa] + weight[0][sb] * pressure[0][sb]) / (l0 * l0);
+          double magnitude = 0;
           for (int c = 0; c < 3; ++c) {
-            const double direction = (geometry == Geometry::Nonlinear ? dx[c] : x[c]) / length;
-            out.centre[sa][c] += n * direction;
-            out.corner[sb][c] -= n * direction;
+            const double f = n * (geometry == Geometry::Nonlinear ? dx[c] : x[c]);
+            out.centre[sa][c] += f;
+            out.corner[sb][c] -= f;
+            magnitude += f * f;
           }
-          out.centre_scale[sa] += std::abs(n);
-          out.corner_scale[sb] += std::abs(n);
+          out.centre_scale[sa] += std::sqrt(magnitude);
+          out.corner_scale[sb] += std::sqrt(magnitude);
         });
   }
   for (int family = 0; family < kBarFamilyCount; ++family) {

@@ -125,15 +125,14 @@ void run_kernel_case(const Case& c) {
   const std::size_t suffix = c.variant.find("-nu035");
   const bool nu035 = suffix != std::string::npos;
   const std::string base = nu035 ? c.variant.substr(0, suffix) : c.variant;
-  Model m = sim1_like(c.nx, c.ny, c.nz, base == "elastic-linear", base == "damage",
-                      nu035 ? 0.35 : 0.25);
+  Model m =
+      sim1_like(c.nx, c.ny, c.nz, base == "elastic-linear", base == "damage", nu035 ? 0.35 : 0.25);
   m.materials[0].dilatation_lattice = !c.variant.ends_with("-bars");
   ldem::Prepared prepared = sim1_like_prepared(m);
   // The real limit only for the elastic pairs compared per simulated second.
-  const double dt_limit =
-      base == "elastic-nonlinear" && c.lattice == "sim1"
-          ? ldem::estimate_stability(prepared.lattice).dt_limit
-          : 0.0;
+  const double dt_limit = base == "elastic-nonlinear" && c.lattice == "sim1"
+                              ? ldem::estimate_stability(prepared.lattice).dt_limit
+                              : 0.0;
   auto sim = ldem::Simulation::create(m, std::move(prepared), {c.threads});
   if (!sim.ok()) {
     std::fprintf(stderr, "%s\n", sim.status().to_string().c_str());
@@ -319,9 +318,9 @@ int main(int argc, char** argv) {
         cases.push_back({"tiny", 20, 4, 10, v, t, 5});
     }
   } else {
-    for (const char* v : {"reference-nonlinear", "elastic-nonlinear", "elastic-nonlinear-nu035",
-                          "elastic-nonlinear-nu035-bars", "elastic-linear", "damage",
-                          "damage-nu035"}) {
+    for (const char* v :
+         {"reference-nonlinear", "elastic-nonlinear", "elastic-nonlinear-nu035",
+          "elastic-nonlinear-nu035-bars", "elastic-linear", "damage", "damage-nu035"}) {
       for (int t : thread_counts) {
         cases.push_back({"sim1", 240, 5, 48, v, t, 20});
         cases.push_back({"sim1x10", 240, 50, 48, v, t, 3});

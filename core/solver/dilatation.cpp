@@ -46,8 +46,8 @@ void diagonal_sums(const Lattice& lat, const RowAccess& rows, NodeKind kind, lon
   for (int D = 0; D < 8; ++D) {
     const float* __restrict present = d[D].k;
     const float* __restrict tension = d[D].w;
-    const double *__restrict bx = d[D].b.x, *__restrict by = d[D].b.y, *__restrict bz = d[D].b.z;
-    const double *__restrict ax = self.x, *__restrict ay = self.y, *__restrict az = self.z;
+    const double* __restrict bx = d[D].b.x, * __restrict by = d[D].b.y, * __restrict bz = d[D].b.z;
+    const double* __restrict ax = self.x, * __restrict ay = self.y, * __restrict az = self.z;
     const double x0 = sign * kCornerSign[D][0], x1 = sign * kCornerSign[D][1],
                  x2 = sign * kCornerSign[D][2];
     if constexpr (kStrains) {

@@ -110,9 +110,11 @@ void expect_mirror(Geometry geometry, const char* name) {
 // crosses it in the full box (stiffness k_c, elongation 2 u_n): in the half
 // box it acts as a spring of stiffness 2 k_c to ground on the normal DOF, in
 // either geometry (the bar stays along the normal under mirrored motion).
-void expect_mirrored_forces(Geometry geometry) {
-  Model half = testing::box_model(kHalfCells, kNy, kNz, kCell);
-  Model full = testing::box_model(2 * kHalfCells, kNy, kNz, kCell);
+// At nu != 1/4 the dilatation term (docs/poisson.md) must mirror too: a plane
+// node has 4 diagonals where the full box has 8 of mirror-equal strain.
+void expect_mirrored_forces(Geometry geometry, double nu = 0.25) {
+  Model half = testing::box_model(kHalfCells, kNy, kNz, kCell, 0.33e9, nu);
+  Model full = testing::box_model(2 * kHalfCells, kNy, kNz, kCell, 0.33e9, nu);
   half.faces[int(Face::XMin)] = BoundaryKind::Symmetry;
   full.domain.origin = {-double(kHalfCells) * kCell, 0, 0};
   const Lattice hl = assemble(half), fl = assemble(full);
@@ -172,18 +174,20 @@ void expect_mirrored_forces(Geometry geometry) {
       }
     }
   }
-  std::printf("max |F/m (half) - F/m (full)| = %.2e of max |F/m|, at %s\n", worst / largest,
-              where.c_str());
+  std::printf("nu %.2f: max |F/m (half) - F/m (full)| = %.2e of max |F/m|, at %s\n", nu,
+              worst / largest, where.c_str());
   // One force is a sum of at most 14 bar terms, each exact to 1e-16.
   EXPECT_LE(worst, 1e-13 * largest) << "worst at " << where;
 }
 
 TEST(SymmetryFace, MirroredDisplacementGivesTheFullBoxForcesPerUnitMassWithNonlinearGeometry) {
   expect_mirrored_forces(Geometry::Nonlinear);
+  expect_mirrored_forces(Geometry::Nonlinear, 0.45);
 }
 
 TEST(SymmetryFace, MirroredDisplacementGivesTheFullBoxForcesPerUnitMassWithLinearisedGeometry) {
   expect_mirrored_forces(Geometry::Linearised);
+  expect_mirrored_forces(Geometry::Linearised, 0.45);
 }
 
 TEST(SymmetryFace, HalfBoxEqualsTheMatchingHalfOfTheFullBoxWithNonlinearGeometry) {

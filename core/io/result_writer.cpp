@@ -257,13 +257,14 @@ Status write_lattice(hid_t file, const Model& model, const Lattice& lattice) {
   const hid_t m = materials->get();
   const hsize_t count = model.materials.size();
   std::vector<std::string> names;
-  std::vector<double> young, poisson, density, damping;
+  std::vector<double> young, poisson, density, damping, dilatation;
   for (const MaterialModel& material : model.materials) {
     names.push_back(material.name);
     young.push_back(material.young_modulus);
     poisson.push_back(material.poisson_ratio);
     density.push_back(material.density);
     damping.push_back(material.damping_ratio);
+    dilatation.push_back(material.dilatation_modulus());
   }
   LDEM_RETURN_IF_ERROR(hdf5::write_strings(m, "name", names, false));
   LDEM_RETURN_IF_ERROR(
@@ -274,6 +275,9 @@ Status write_lattice(hid_t file, const Model& model, const Lattice& lattice) {
       write_dataset(m, "density", density.data(), {count}, "kg/m^3", Storage::kContiguous));
   LDEM_RETURN_IF_ERROR(
       write_dataset(m, "damping_ratio", damping.data(), {count}, "1", Storage::kContiguous));
+  // lambda - mu of the dilatation term (docs/poisson.md); 0: bars alone.
+  LDEM_RETURN_IF_ERROR(write_dataset(m, "dilatation_modulus", dilatation.data(), {count}, "Pa",
+                                     Storage::kContiguous));
   return {};
 }
 

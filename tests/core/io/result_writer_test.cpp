@@ -346,6 +346,7 @@ TEST_F(ResultWriterTest, WrittenValuesReadBackEqualWithTheirShapesAndUnits) {
   EXPECT_EQ(read_doubles(file, "/lattice/materials/poisson_ratio"), std::vector<double>{0.25});
   EXPECT_EQ(read_doubles(file, "/lattice/materials/density"), std::vector<double>{2000});
   EXPECT_EQ(read_doubles(file, "/lattice/materials/damping_ratio"), std::vector<double>{0.01});
+  EXPECT_EQ(read_doubles(file, "/lattice/materials/dilatation_modulus"), std::vector<double>{0.0});
   EXPECT_EQ(units(file, "/lattice/materials/young_modulus"), "Pa");
 
   // Snapshots.

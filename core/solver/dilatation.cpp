@@ -105,6 +105,23 @@ std::size_t row_length(const LatticeGrid& g, NodeKind kind) {
   return kind == NodeKind::Corner ? g.nx + 1 : g.nx;
 }
 
+// The diagonal strain sums of the row whose node 0 is at slot s0, at the
+// displacements `rows` views (u_next for the mixed forms), into a
+// per-thread buffer.
+template <bool kNL>
+const std::vector<double>& strain_sums_at(const Lattice& lat, const RowAccess& rows, NodeKind kind,
+                                          std::size_t s0) {
+  const LatticeGrid& g = lat.grid;
+  thread_local RowSums sums;
+  sums.strain.resize(g.row_stride);
+  sums.ratio.resize(g.row_stride);
+  const long width = kind == NodeKind::Corner ? long(g.ny) + 1 : long(g.ny);
+  const long row = long((s0 - 1) / g.row_stride);
+  diagonal_sums<kNL, false, true>(lat, rows, kind, row % width, row / width, sums.strain.data(),
+                                  sums.ratio.data());
+  return sums.strain;
+}
+
 template <bool kNL, bool kDmg>
 void loads_impl(const Lattice& lat, const State& state, DilatationLoads& loads) {
   const LatticeGrid& g = lat.grid;
@@ -135,20 +152,13 @@ double energy_impl(const Lattice& lat, const State& state, bool mixed) {
       lat, rows, [&](NodeKind kind, std::size_t s0, const RowSums& sums) {
         const NodeTable& t = lat.nodes(kind);
         const std::size_t n = row_length(g, kind);
-        thread_local RowSums at_next;
-        if (mixed) {
-          at_next.strain.resize(g.row_stride);
-          at_next.ratio.resize(g.row_stride);
-          const long width = kind == NodeKind::Corner ? long(g.ny) + 1 : long(g.ny);
-          const long row = long((s0 - 1) / g.row_stride);
-          diagonal_sums<kNL, false, true>(lat, next, kind, row % width, row / width,
-                                          at_next.strain.data(), at_next.ratio.data());
-        }
+        const std::vector<double>& at_next =
+            mixed ? strain_sums_at<kNL>(lat, next, kind, s0) : sums.strain;
         double sum = 0;
         for (std::size_t i = 0; i < n; ++i) {
           const double w = t.dilatation_weight[s0 + i];
           const double theta_u = w * sums.strain[i];
-          const double theta_w = mixed ? w * at_next.strain[i] : theta_u;
+          const double theta_w = w * at_next[i];
           const double factor = theta_u > 0 ? double(sums.ratio[i]) : 1.0;
           sum += t.dilatation_modulus[s0 + i] * factor * theta_u * theta_w;
         }
@@ -166,21 +176,14 @@ double fracture_impl(const Lattice& lat, const State& state, const NodeTensionRa
       lat, rows, [&](NodeKind kind, std::size_t s0, const RowSums& sums) {
         const NodeTable& t = lat.nodes(kind);
         const std::size_t n = row_length(g, kind);
-        thread_local RowSums at_prior;
-        if (previous) {
-          at_prior.strain.resize(g.row_stride);
-          at_prior.ratio.resize(g.row_stride);
-          const long width = kind == NodeKind::Corner ? long(g.ny) + 1 : long(g.ny);
-          const long row = long((s0 - 1) / g.row_stride);
-          diagonal_sums<kNL, false, true>(lat, prior, kind, row % width, row / width,
-                                          at_prior.strain.data(), at_prior.ratio.data());
-        }
+        const std::vector<double>& at_prior =
+            previous ? strain_sums_at<kNL>(lat, prior, kind, s0) : sums.strain;
         const float* old = (kind == NodeKind::Corner ? before.corner : before.centre).data() + s0;
         double sum = 0;
         for (std::size_t i = 0; i < n; ++i) {
           const double w = t.dilatation_weight[s0 + i];
           const double theta = w * sums.strain[i];
-          const double theta_prior = previous ? w * at_prior.strain[i] : theta;
+          const double theta_prior = w * at_prior[i];
           const double loss = double(old[i]) - double(sums.ratio[i]);
           if (theta > 0 && theta_prior > 0) {
             sum += t.dilatation_modulus[s0 + i] * theta_prior * theta * loss;

@@ -6,6 +6,7 @@
 
 #include "lattice/lattice.hpp"
 #include "solver/lattice_kernel.hpp"
+#include "support/lattice_nodes.hpp"
 #include "support/model_builder.hpp"
 
 namespace ldem {
@@ -59,19 +60,10 @@ double energy_density(const Lattice& lat, const Eigen::Matrix3d& eps) {
   s.corners.resize(lat.grid.corner_slots());
   s.centres.resize(lat.grid.centre_slots());
   const auto& g = lat.grid;
-  for (NodeKind kind : {NodeKind::Corner, NodeKind::Centre}) {
-    const std::uint32_t extra = kind == NodeKind::Corner ? 1 : 0;
-    for (std::uint32_t k = 0; k < g.nz + extra; ++k) {
-      for (std::uint32_t j = 0; j < g.ny + extra; ++j) {
-        for (std::uint32_t i = 0; i < g.nx + extra; ++i) {
-          const NodeRef n{kind, i, j, k};
-          const Vec3 p = lat.position(n);
-          const Eigen::Vector3d u = eps * Eigen::Vector3d(p.x, p.y, p.z);
-          for (int a = 0; a < 3; ++a) s.nodes(kind).u[a][g.slot(n)] = u[a];
-        }
-      }
-    }
-  }
+  testing::for_each_node(lat, [&](const NodeRef& n, std::size_t slot, const Vec3& p) {
+    const Eigen::Vector3d u = eps * Eigen::Vector3d(p.x, p.y, p.z);
+    for (int a = 0; a < 3; ++a) s.nodes(n.kind).u[a][slot] = u[a];
+  });
   const double volume = g.cell_count() * std::pow(lat.cell_size, 3);
   return elastic_energy(lat, s, Geometry::Linearised, false) / volume;
 }

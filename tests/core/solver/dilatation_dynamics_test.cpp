@@ -16,29 +16,14 @@
 #include "run/run.hpp"
 #include "solver/damage_update.hpp"
 #include "solver/simulation.hpp"
+#include "support/lattice_nodes.hpp"
 #include "support/model_builder.hpp"
+#include "support/signal_delay.hpp"
 
 namespace ldem {
 namespace {
 
 constexpr double kE = 0.33e9, kRho = 1750, kCell = 0.5;
-
-// Visits every real node: f(kind, slot, position).
-template <typename F>
-void for_each_node(const Lattice& lat, F&& f) {
-  const LatticeGrid& g = lat.grid;
-  for (NodeKind kind : {NodeKind::Corner, NodeKind::Centre}) {
-    const std::uint32_t extra = kind == NodeKind::Corner ? 1 : 0;
-    for (std::uint32_t k = 0; k < g.nz + extra; ++k) {
-      for (std::uint32_t j = 0; j < g.ny + extra; ++j) {
-        for (std::uint32_t i = 0; i < g.nx + extra; ++i) {
-          const NodeRef n{kind, i, j, k};
-          f(kind, g.slot(n), lat.position(n));
-        }
-      }
-    }
-  }
-}
 
 std::unique_ptr<Simulation> free_block(const Model& m) {
   auto created = Simulation::create(m, testing::prepared(m), {});
@@ -53,8 +38,8 @@ void set_random_state(Simulation& sim, double strain, double spin) {
   std::mt19937_64 rng(20261217);
   std::uniform_real_distribution<double> u(-strain * kCell, strain * kCell);
   const Vec3 c{1.0, 1.0, 1.0};
-  for_each_node(sim.lattice(), [&](NodeKind kind, std::size_t slot, const Vec3& x) {
-    NodeState& n = s.nodes(kind);
+  testing::for_each_node(sim.lattice(), [&](const NodeRef& node, std::size_t slot, const Vec3& x) {
+    NodeState& n = s.nodes(node.kind);
     for (int a = 0; a < 3; ++a) n.u[a][slot] = u(rng);
     // omega = spin (1, 2, 3) / |.|, v = omega x (x - c).
     const double w[3] = {spin * 0.267, spin * 0.535, spin * 0.802};
@@ -70,9 +55,9 @@ void set_random_state(Simulation& sim, double strain, double spin) {
 // central and acts along the current bar (x^n x F^n sums to zero).
 std::array<double, 3> angular_momentum(const Simulation& sim) {
   std::array<double, 3> total{};
-  for_each_node(sim.lattice(), [&](NodeKind kind, std::size_t slot, const Vec3& x0) {
-    const NodeState& n = sim.state().nodes(kind);
-    const double m = sim.lattice().nodes(kind).mass[slot];
+  testing::for_each_node(sim.lattice(), [&](const NodeRef& node, std::size_t slot, const Vec3& x0) {
+    const NodeState& n = sim.state().nodes(node.kind);
+    const double m = sim.lattice().nodes(node.kind).mass[slot];
     const double x[3] = {x0.x + n.u[0][slot], x0.y + n.u[1][slot], x0.z + n.u[2][slot]};
     const double v[3] = {n.v[0][slot], n.v[1][slot], n.v[2][slot]};
     total[0] += m * (x[1] * v[2] - x[2] * v[1]);
@@ -208,18 +193,6 @@ std::vector<double> window(const std::vector<double>& v, long half_width) {
   return w;
 }
 
-// The lag (samples, sub-sample by a parabola) maximising sum a[n] b[n + lag].
-double delay_in_samples(const std::vector<double>& a, const std::vector<double>& b) {
-  const long n = long(a.size());
-  std::vector<double> c(n, 0.0);
-  for (long lag = 0; lag < n; ++lag) {
-    for (long i = 0; i + lag < n; ++i) c[lag] += a[i] * b[i + lag];
-  }
-  const long best = long(std::max_element(c.begin() + 1, c.end() - 1) - c.begin());
-  const double cm = c[best - 1], c0 = c[best], cp = c[best + 1];
-  return double(best) + 0.5 * (cm - cp) / (cm - 2 * c0 + cp);
-}
-
 class QuietObserver : public RunObserver {};
 
 // Plane strain: one cell thick between symmetry faces, a free surface on top,
@@ -258,8 +231,8 @@ double rayleigh_speed(double nu, std::uint32_t cells, double* theory) {
   if (!out.ok()) return 0;
   const RunRecords& r = out.value().records;
   const long half_width = long(1.2 / f / out.value().info.dt);
-  const double lag = delay_in_samples(window(vertical(r.probes[0]), half_width),
-                                      window(vertical(r.probes[1]), half_width));
+  const double lag = testing::delay_in_samples(window(vertical(r.probes[0]), half_width),
+                                               window(vertical(r.probes[1]), half_width));
   const double distance = r.probes[1].node.position.x - r.probes[0].node.position.x;
   return distance / (lag * out.value().info.dt) / m.materials[0].s_wave_speed();
 }

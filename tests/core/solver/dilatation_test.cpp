@@ -22,6 +22,7 @@
 
 #include "solver/lattice_kernel.hpp"
 #include "solver/stable_step.hpp"
+#include "support/lattice_nodes.hpp"
 #include "support/model_builder.hpp"
 
 namespace ldem {
@@ -44,22 +45,13 @@ Model block(std::uint32_t nx, std::uint32_t ny, std::uint32_t nz, double nu, boo
 // Every node of the lattice displaced by u(x) = f(x).
 template <typename Field>
 State displaced(const Lattice& lat, Field&& f) {
-  const LatticeGrid& g = lat.grid;
   State s;
-  s.corners.resize(g.corner_slots());
-  s.centres.resize(g.centre_slots());
-  for (NodeKind kind : {NodeKind::Corner, NodeKind::Centre}) {
-    const std::uint32_t extra = kind == NodeKind::Corner ? 1 : 0;
-    for (std::uint32_t k = 0; k < g.nz + extra; ++k) {
-      for (std::uint32_t j = 0; j < g.ny + extra; ++j) {
-        for (std::uint32_t i = 0; i < g.nx + extra; ++i) {
-          const NodeRef n{kind, i, j, k};
-          const std::array<double, 3> u = f(lat.position(n), kind);
-          for (int a = 0; a < 3; ++a) s.nodes(kind).u[a][g.slot(n)] = u[a];
-        }
-      }
-    }
-  }
+  s.corners.resize(lat.grid.corner_slots());
+  s.centres.resize(lat.grid.centre_slots());
+  testing::for_each_node(lat, [&](const NodeRef& n, std::size_t slot, const Vec3& x) {
+    const std::array<double, 3> u = f(x, n.kind);
+    for (int a = 0; a < 3; ++a) s.nodes(n.kind).u[a][slot] = u[a];
+  });
   return s;
 }
 

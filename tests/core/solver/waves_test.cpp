@@ -10,6 +10,7 @@
 
 #include "run/run.hpp"
 #include "support/model_builder.hpp"
+#include "support/signal_delay.hpp"
 
 namespace ldem {
 namespace {
@@ -64,19 +65,6 @@ double max_abs(const std::vector<double>& v) {
   return m;
 }
 
-// The lag (in samples) that maximises sum_n a[n] b[n + lag], refined by a
-// parabola through the correlation at the best integer lag and its neighbours.
-double delay_in_samples(const std::vector<double>& a, const std::vector<double>& b) {
-  const long n = long(a.size());
-  std::vector<double> c(n, 0.0);
-  for (long lag = 0; lag < n; ++lag) {
-    for (long i = 0; i + lag < n; ++i) c[lag] += a[i] * b[i + lag];
-  }
-  const long best = long(std::max_element(c.begin() + 1, c.end() - 1) - c.begin());
-  const double cm = c[best - 1], c0 = c[best], cp = c[best + 1];
-  return double(best) + 0.5 * (cm - cp) / (cm - 2 * c0 + cp);
-}
-
 // Speed from the delay between the probes' histories of one displacement
 // component; the distance is between the nodes actually recorded.
 double measured_speed(const RunOutcome& out, int axis, double dt) {
@@ -84,7 +72,8 @@ double measured_speed(const RunOutcome& out, int axis, double dt) {
   const ProbeRecord& deep = out.records.probes[1];
   const double distance = shallow.node.position.z - deep.node.position.z;
   EXPECT_DOUBLE_EQ(distance, kShallow - kDeep);
-  return distance / (delay_in_samples(component(shallow, axis), component(deep, axis)) * dt);
+  return distance /
+         (testing::delay_in_samples(component(shallow, axis), component(deep, axis)) * dt);
 }
 
 // Tolerance of both speed tests. The delay is that of the displacement

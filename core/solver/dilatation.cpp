@@ -6,7 +6,7 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <cmath>
+#include <numeric>
 #include <vector>
 
 #include "solver/lattice_rows.hpp"
@@ -96,9 +96,7 @@ double over_rows(const Lattice& lat, const RowAccess& rows, PerRow&& per_row) {
       partial[r] = per_row(kind, std::size_t(row) * g.row_stride + 1, sums);
     }
   }
-  double total_sum = 0;
-  for (double p : partial) total_sum += p;
-  return total_sum;
+  return std::accumulate(partial.begin(), partial.end(), 0.0);
 }
 
 std::size_t row_length(const LatticeGrid& g, NodeKind kind) {

@@ -143,10 +143,13 @@ void add_cell(Lattice& lat, const Model& model, std::uint32_t i, std::uint32_t j
     const double modulus_volume = mat.dilatation_modulus() * l * l * l;
     lat.centres.dilatation_modulus[centre] += modulus_volume / 2;
     lat.centres.dilatation_weight[centre] += 8;  // diagonal count, inverted in assemble()
+    lat.centres.diagonal_mask[centre] = 0xFF;
     for (std::uint32_t o = 0; o < 8; ++o) {
       const std::size_t s = g.corner_slot(i + (o & 1), j + ((o >> 1) & 1), k + ((o >> 2) & 1));
       lat.corners.dilatation_modulus[s] += modulus_volume / 16;
       lat.corners.dilatation_weight[s] += 1;
+      // The corner is end o of this cell's diagonal o, its diagonal o in its own order.
+      lat.corners.diagonal_mask[s] |= std::uint8_t(1u << o);
     }
   }
   lat.centres.mass[centre] += cell_mass / 2;
@@ -309,6 +312,7 @@ Lattice assemble(const Model& model) {
     for (NodeTable* t : {&lat.corners, &lat.centres}) {
       t->dilatation_modulus.assign(t->mass.size(), 0.0);
       t->dilatation_weight.assign(t->mass.size(), 0.0);
+      t->diagonal_mask.assign(t->mass.size(), 0);
     }
   }
   for (int f = 0; f < kBarFamilyCount; ++f) {

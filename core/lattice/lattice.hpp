@@ -43,6 +43,9 @@ struct NodeTable {
   /// the interior and on faces.
   AlignedVector<double> dilatation_modulus;
   AlignedVector<double> dilatation_weight;
+  /// Bit D set where the node's diagonal D (corner_diagonals / centre_diagonals
+  /// order) exists: one byte to read instead of the 8 bars' stiffnesses.
+  AlignedVector<std::uint8_t> diagonal_mask;
 };
 
 /// A Lysmer-Kuhlemeyer dashpot on one DOF of a corner node of an absorbing face.

@@ -18,8 +18,8 @@ inline constexpr std::uint64_t kBytesPerCentreSlot = 8 + 8 + 3 + 11 * 4 + 9 * 8 
 inline constexpr std::uint64_t kDamageBytesPerBarSlot = 4 * 4;
 
 /// With the dilatation term, per node slot: K_v V, the weight and the step's
-/// bar load q (3 doubles).
-inline constexpr std::uint64_t kDilatationBytesPerSlot = 3 * 8;
+/// bar load q (3 doubles), and the diagonal mask (1 byte).
+inline constexpr std::uint64_t kDilatationBytesPerSlot = 3 * 8 + 1;
 
 inline std::uint64_t estimate_state_bytes(const LatticeGrid& g, bool damage = false,
                                           bool dilatation = false) {

@@ -39,12 +39,15 @@ void diagonal_sums(const Lattice& lat, const RowAccess& rows, NodeKind kind, lon
     centre_diagonals(lat, rows, j, k, nullptr, d);
   }
   const Row self = shift(corner ? rows.corner(j, k) : rows.centre(j, k), 1);
+  const NodeTable& table = corner ? lat.corners : lat.centres;
+  const std::size_t s0 =
+      (corner ? lat.grid.corner_row(j, k) : lat.grid.centre_row(j, k)) * lat.grid.row_stride + 1;
+  const std::uint8_t* __restrict mask = table.diagonal_mask.data() + s0;
   const double sign = corner ? h : -h;
   // One vectorised sweep of the row per diagonal; the row stays in L1.
   if constexpr (kStrains) std::fill_n(strain_sum, n, 0.0);
   if constexpr (kDmg) std::fill_n(ratio, n, 1.0f);
   for (int D = 0; D < 8; ++D) {
-    const float* __restrict present = d[D].k;
     const float* __restrict tension = d[D].w;
     const double* __restrict bx = d[D].b.x, * __restrict by = d[D].b.y, * __restrict bz = d[D].b.z;
     const double* __restrict ax = self.x, * __restrict ay = self.y, * __restrict az = self.z;
@@ -58,13 +61,13 @@ void diagonal_sums(const Lattice& lat, const RowAccess& rows, NodeKind kind, lon
         const double dux = bx[i] - ax[i], duy = by[i] - ay[i], duz = bz[i] - az[i];
         double e = x0 * dux + x1 * duy + x2 * duz;
         if constexpr (kNL) e += 0.5 * (dux * dux + duy * duy + duz * duz);
-        strain_sum[i] += present[i] != 0.0f ? e : 0.0;
+        strain_sum[i] += (mask[i] >> D) & 1u ? e : 0.0;
       }
     }
     if constexpr (kDmg) {
 #pragma omp simd
       for (std::size_t i = 0; i < n; ++i) {
-        ratio[i] = present[i] != 0.0f ? std::min(ratio[i], tension[i]) : ratio[i];
+        ratio[i] = (mask[i] >> D) & 1u ? std::min(ratio[i], tension[i]) : ratio[i];
       }
     }
   }

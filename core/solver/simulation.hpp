@@ -44,10 +44,14 @@ class Simulation {
   const State& state() const { return state_; }
   /// Replaces the dynamic state (initial conditions, or a resumed run); the
   /// arrays must have the lattice's slot counts and zero ghosts.
-  void set_state(State state) {
+  /// With `u_next_holds_previous`, state.u_next holds u^{n-1} (a resumed
+  /// run's, from its checkpoint), as it does between steps of a run.
+  void set_state(State state, bool u_next_holds_previous = false) {
     state_ = std::move(state);
-    previous_in_u_next_ = false;
+    previous_in_u_next_ = u_next_holds_previous;
   }
+  /// Whether state().u_next holds u^{n-1} (the dilatation term's damage ledger uses it).
+  bool u_next_holds_previous() const { return previous_in_u_next_; }
   const EnergyLedger& ledger() const { return ledger_; }
   /// Replaces the ledger's integrals (a resumed run).
   void set_ledger(const EnergyLedger& ledger) { ledger_ = ledger; }

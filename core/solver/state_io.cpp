@@ -9,9 +9,13 @@
 
 namespace ldem {
 
-// u_next is not stored: between steps it is scratch that compute_step()
-// rewrites at every node before anything reads it, and its ghost slots, like
-// u's, are zero. Arrays are stored whole, ghost slots included.
+// u_next is not stored, except with the dilatation term and damage: between
+// steps it is scratch that compute_step() rewrites at every node, and its
+// ghost slots, like u's, are zero; but there it also holds u^{n-1}, which the
+// dilatation term's fracture booking reads (dilatation.hpp), so a resumed run
+// books the same bits. Arrays are stored whole, ghost slots included.
+// `lattice/dilatation` marks checkpoints written since the dilatation lattice
+// exists: an older one of a model with the term ran on another lattice.
 void write_state(CheckpointWriter& out, const Simulation& sim) {
   const State& s = sim.state();
   static constexpr const char* kAxes[3] = {"x", "y", "z"};
@@ -37,6 +41,14 @@ void write_state(CheckpointWriter& out, const Simulation& sim) {
   out.put("state/damage/break_slot", break_slot);
   out.put("state/damage/break_step", break_step);
   out.put_scalar("state/step", s.step);
+  out.put_scalar("lattice/dilatation", std::uint8_t(sim.lattice().has_dilatation()));
+  if (sim.lattice().has_dilatation() && s.damage.enabled()) {
+    out.put_scalar("state/previous_valid", std::uint8_t(sim.u_next_holds_previous()));
+    for (int a = 0; a < 3; ++a) {
+      out.put(std::string("state/corners/u_previous_") + kAxes[a], s.corners.u_next[a]);
+      out.put(std::string("state/centres/u_previous_") + kAxes[a], s.centres.u_next[a]);
+    }
+  }
   const EnergyLedger& l = sim.ledger();
   out.put_scalar("ledger/external_work", l.external_work);
   out.put_scalar("ledger/damping", l.damping);
@@ -80,6 +92,25 @@ void read_state(CheckpointReader& in, Simulation& sim) {
     s.damage.breaks.push_back({break_family[i], break_slot[i], break_step[i]});
   }
   s.step = in.read_scalar<std::uint64_t>("state/step");
+  const bool dilatation = sim.lattice().has_dilatation();
+  if (in.status().ok() && dilatation && !in.has("lattice/dilatation")) {
+    in.fail(Status(StatusCode::kFailedPrecondition,
+                   in.path().string() +
+                       " was written before the dilatation lattice (docs/poisson.md): this "
+                       "model's nu != 0.25 ran on the bars-only lattice there; start it afresh",
+                   "CHECKPOINT_MISMATCH"));
+    return;
+  }
+  bool previous = false;
+  if (dilatation && sim.state().damage.enabled()) {
+    previous = in.read_scalar<std::uint8_t>("state/previous_valid") != 0;
+    for (int a = 0; a < 3; ++a) {
+      in.read(std::string("state/corners/u_previous_") + kAxes[a],
+              std::span<double>(s.corners.u_next[a]));
+      in.read(std::string("state/centres/u_previous_") + kAxes[a],
+              std::span<double>(s.centres.u_next[a]));
+    }
+  }
   EnergyLedger l;
   l.external_work = in.read_scalar<double>("ledger/external_work");
   l.damping = in.read_scalar<double>("ledger/damping");
@@ -91,7 +122,7 @@ void read_state(CheckpointReader& in, Simulation& sim) {
                        std::to_string(sim.model().report.steps)));
     return;
   }
-  sim.set_state(std::move(s));
+  sim.set_state(std::move(s), previous);
   sim.set_ledger(l);
 }
 

@@ -310,6 +310,32 @@ TEST_F(CheckpointRun, DamagedRunResumesBitwise) {
   EXPECT_EQ(contents.entries.count("/energy/fracture"), 1u);
 }
 
+TEST_F(CheckpointRun, DamagedRunOnTheDilatationLatticeResumesBitwise) {
+  // nu = 0.35: the nodes' fracture booking reads u^{n-1}, which the
+  // checkpoint carries (docs/poisson.md), so the ledger keeps its bits too.
+  std::string text = kScenario;
+  const std::string damping = "damping_ratio: 0.02";
+  text.replace(text.find(damping), damping.size(),
+               damping +
+                   " damage { mean_fracture_energy: 1 fracture_energy_cv: 0.3 peak_strain: 1e-4"
+                   " correlation_length { x: 1 y: 1 z: 1 } seed: 7 }");
+  const std::string nu = "poisson_ratio: 0.25";
+  ASSERT_NE(text.find(nu), std::string::npos);
+  text.replace(text.find(nu), nu.size(), "poisson_ratio: 0.35");
+  const Model damaged = model_of(text);
+  ASSERT_TRUE(damaged.materials[0].has_dilatation());
+  NoOp observer;
+  ASSERT_TRUE(run(request_for(damaged, dir_ / "whole.h5"), observer).ok());
+  EXPECT_EQ(run_and_cancel(damaged, dir_ / "a.h5", dir_ / "run.ckpt", 90, {}, true).code(),
+            StatusCode::kCancelled);
+  RunRequest r = request_for(damaged, dir_ / "resumed.h5");
+  r.resume_from = dir_ / "run.ckpt";
+  Result<RunOutcome> out = run(r, observer);
+  ASSERT_TRUE(out.ok()) << out.status().to_string();
+  EXPECT_GT(out->records.energy.fracture.back(), 0);
+  expect_identical(dir_ / "whole.h5", dir_ / "resumed.h5");
+}
+
 TEST_F(CheckpointRun, CheckpointAtStepZeroResumesFromTheStart) {
   // A run cancelled before its first step leaves a checkpoint of step 0.
   std::stop_source stop;

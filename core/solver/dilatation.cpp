@@ -168,7 +168,7 @@ double energy_impl(const Lattice& lat, const State& state, bool mixed) {
 }
 
 template <bool kNL>
-double fracture_impl(const Lattice& lat, const State& state, const NodeTensionRatios& before,
+double fracture_impl(const Lattice& lat, const State& state, NodeTensionRatios& ratios,
                      bool previous) {
   const LatticeGrid& g = lat.grid;
   const RowAccess rows(lat, state.corners.u, state.centres.u, state.damage);
@@ -179,13 +179,15 @@ double fracture_impl(const Lattice& lat, const State& state, const NodeTensionRa
         const std::size_t n = row_length(g, kind);
         const std::vector<double>& at_prior =
             previous ? strain_sums_at<kNL>(lat, prior, kind, s0) : sums.strain;
-        const float* old = (kind == NodeKind::Corner ? before.corner : before.centre).data() + s0;
+        // This row's own slots: read as before, left as after.
+        float* ratio = (kind == NodeKind::Corner ? ratios.corner : ratios.centre).data() + s0;
         double sum = 0;
         for (std::size_t i = 0; i < n; ++i) {
           const double w = t.dilatation_weight[s0 + i];
           const double theta = w * sums.strain[i];
           const double theta_prior = w * at_prior[i];
-          const double loss = double(old[i]) - double(sums.ratio[i]);
+          const double loss = double(ratio[i]) - double(sums.ratio[i]);
+          ratio[i] = sums.ratio[i];
           if (theta > 0 && theta_prior > 0) {
             sum += t.dilatation_modulus[s0 + i] * theta_prior * theta * loss;
           }
@@ -234,10 +236,10 @@ void node_tension_ratios(const Lattice& lattice, const State& state, NodeTension
 }
 
 double dilatation_fracture(const Lattice& lattice, const State& state, Geometry geometry,
-                           const NodeTensionRatios& before, bool previous_in_u_next) {
+                           NodeTensionRatios& ratios, bool previous_in_u_next) {
   return geometry == Geometry::Nonlinear
-             ? fracture_impl<true>(lattice, state, before, previous_in_u_next)
-             : fracture_impl<false>(lattice, state, before, previous_in_u_next);
+             ? fracture_impl<true>(lattice, state, ratios, previous_in_u_next)
+             : fracture_impl<false>(lattice, state, ratios, previous_in_u_next);
 }
 
 }  // namespace ldem

@@ -40,12 +40,13 @@ double dilatation_energy(const Lattice& lattice, const State& state, Geometry ge
 void node_tension_ratios(const Lattice& lattice, const State& state, NodeTensionRatios& ratios);
 
 /// J: the energy the dilatation term loses when the nodes' ratios fall from
-/// `before` to those of state.damage, in the mixed form that closes the
-/// step's balance: sum 1/2 K_v V theta(u^{n-1}) theta(u^n) (r_before - r_after)
-/// over nodes in tension at both, >= 0, booked as fracture. With
+/// `ratios` (before the damage update) to those of state.damage, in the mixed
+/// form that closes the step's balance: sum 1/2 K_v V theta(u^{n-1}) theta(u^n)
+/// (r_before - r_after) over nodes in tension at both, >= 0, booked as
+/// fracture. Leaves the new ratios in `ratios`, the next step's "before". With
 /// `previous_in_u_next` state.u_next holds u^{n-1} (between steps it does,
 /// except after set_state()); otherwise theta(u^n) stands in for it.
 double dilatation_fracture(const Lattice& lattice, const State& state, Geometry geometry,
-                           const NodeTensionRatios& before, bool previous_in_u_next);
+                           NodeTensionRatios& ratios, bool previous_in_u_next);
 
 }  // namespace ldem

@@ -130,12 +130,15 @@ void Simulation::compute_step() {
   }
   // Damage first: the force sweep of step n uses the secant stiffness at u^n.
   const bool dilatation_damage = lattice_.has_dilatation() && state_.damage.enabled();
-  if (dilatation_damage) node_tension_ratios(lattice_, state_, ratios_before_damage_);
+  if (dilatation_damage && !node_ratios_current_) {
+    node_tension_ratios(lattice_, state_, node_ratios_);
+    node_ratios_current_ = true;
+  }
   ledger_.fracture += update_damage(lattice_, state_, model_.geometry);
   if (dilatation_damage) {
     // Damaged diagonals soften their nodes' dilatation: energy lost at fixed u.
-    ledger_.fracture += dilatation_fracture(lattice_, state_, model_.geometry,
-                                            ratios_before_damage_, previous_in_u_next_);
+    ledger_.fracture +=
+        dilatation_fracture(lattice_, state_, model_.geometry, node_ratios_, previous_in_u_next_);
   }
   const StepDissipation dissipated =
       integrate_step(lattice_, corner_coefficients_, centre_coefficients_, state_, time_step_.dt,

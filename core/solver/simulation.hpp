@@ -49,6 +49,7 @@ class Simulation {
   void set_state(State state, bool u_next_holds_previous = false) {
     state_ = std::move(state);
     previous_in_u_next_ = u_next_holds_previous;
+    node_ratios_current_ = false;
   }
   /// Whether state().u_next holds u^{n-1} (the dilatation term's damage ledger uses it).
   bool u_next_holds_previous() const { return previous_in_u_next_; }
@@ -90,9 +91,12 @@ class Simulation {
   State state_;
   NodeCoefficients corner_coefficients_, centre_coefficients_;
   EnergyLedger ledger_;
-  DilatationLoads dilatation_loads_;        // the kernel's work array
-  NodeTensionRatios ratios_before_damage_;  // the ledger's, with damage and dilatation
-  bool previous_in_u_next_ = false;         // whether state_.u_next holds u^{n-1}
+  DilatationLoads dilatation_loads_;  // the kernel's work array
+  // With damage and dilatation: each node's smallest diagonal tension ratio,
+  // kept from one step's damage update to the next (the ledger's "before").
+  NodeTensionRatios node_ratios_;
+  bool node_ratios_current_ = false;  // whether node_ratios_ matches state_.damage
+  bool previous_in_u_next_ = false;   // whether state_.u_next holds u^{n-1}
   TimeStep time_step_;
   double max_checked_work_ = 0;  // J: the largest |external work| check_stability() saw
   // v^{n-1/2} of the DOFs that loads and dashpots touch, saved before the sweep.

@@ -280,15 +280,20 @@ TEST_F(CheckpointRun, RunInterruptedTwiceStillMatches) {
   expect_identical(dir_ / "whole.h5", dir_ / "resumed.h5");
 }
 
-TEST_F(CheckpointRun, DamagedRunResumesBitwise) {
-  // Brittle bars near the source: they soften and break during the run.
+// The small scenario with brittle bars near the source: they soften and
+// break during the run.
+std::string damaged_scenario() {
   std::string text = kScenario;
   const std::string damping = "damping_ratio: 0.02";
   text.replace(text.find(damping), damping.size(),
                damping +
                    " damage { mean_fracture_energy: 1 fracture_energy_cv: 0.3 peak_strain: 1e-4"
                    " correlation_length { x: 1 y: 1 z: 1 } seed: 7 }");
-  const Model damaged = model_of(text);
+  return text;
+}
+
+TEST_F(CheckpointRun, DamagedRunResumesBitwise) {
+  const Model damaged = model_of(damaged_scenario());
   NoOp observer;
   ASSERT_TRUE(run(request_for(damaged, dir_ / "whole_damaged.h5"), observer).ok());
   EXPECT_EQ(run_and_cancel(damaged, dir_ / "a.h5", dir_ / "run.ckpt", 90, {}, true).code(),
@@ -313,12 +318,7 @@ TEST_F(CheckpointRun, DamagedRunResumesBitwise) {
 TEST_F(CheckpointRun, DamagedRunOnTheDilatationLatticeResumesBitwise) {
   // nu = 0.35: the nodes' fracture booking reads u^{n-1}, which the
   // checkpoint carries (docs/poisson.md), so the ledger keeps its bits too.
-  std::string text = kScenario;
-  const std::string damping = "damping_ratio: 0.02";
-  text.replace(text.find(damping), damping.size(),
-               damping +
-                   " damage { mean_fracture_energy: 1 fracture_energy_cv: 0.3 peak_strain: 1e-4"
-                   " correlation_length { x: 1 y: 1 z: 1 } seed: 7 }");
+  std::string text = damaged_scenario();
   const std::string nu = "poisson_ratio: 0.25";
   ASSERT_NE(text.find(nu), std::string::npos);
   text.replace(text.find(nu), nu.size(), "poisson_ratio: 0.35");

@@ -225,6 +225,7 @@ grpc::Status JobServiceImpl::submit(grpc::CallbackServerContext& context,
   job.set_nodes(report.nodes);
   job.set_bars(report.bars);
   job.set_memory_estimate_bytes(report.memory_estimate_bytes);
+  job.set_result_estimate_bytes(report.result_estimate_bytes);
   v1::JobEvent queued;
   queued.set_sequence(1);  // a new job's log starts here
   *queued.mutable_time() = job.create_time();

@@ -69,6 +69,7 @@ v1::ValidationReport validation_report(const Result<Model>& validated) {
   d->set_nodes(r.nodes);
   d->set_bars(r.bars);
   d->set_memory_estimate_bytes(r.memory_estimate_bytes);
+  d->set_result_estimate_bytes(r.result_estimate_bytes);
   d->set_dt(r.dt);
   d->set_dt_limit(r.dt_limit);
   d->set_steps(r.steps);

@@ -23,6 +23,7 @@ struct ValidateOptions {
 struct ReportFacts {
   std::string name;
   std::uint64_t cells = 0, nodes = 0, bars = 0, memory_estimate_bytes = 0, steps = 0;
+  std::uint64_t result_estimate_bytes = 0;
   double dt = 0, dt_limit = 0, lambda_min = 0, cells_per_wavelength = 0;
   std::vector<std::string> warnings;
 };
@@ -36,6 +37,7 @@ void print_json_report(const ReportFacts& r) {
           .integer("nodes", r.nodes)
           .integer("bars", r.bars)
           .integer("memory_estimate_bytes", r.memory_estimate_bytes)
+          .integer("result_estimate_bytes", r.result_estimate_bytes)
           .number("dt", r.dt, "%.9g")
           .number("dt_limit", r.dt_limit, "%.9g")
           .integer("steps", r.steps)
@@ -48,8 +50,17 @@ void print_json_report(const ReportFacts& r) {
 }
 
 ReportFacts facts_of(const Model& m, const ModelReport& r) {
-  return {m.name,    r.cells, r.nodes,    r.bars,       r.memory_estimate_bytes,
-          r.steps,   r.dt,    r.dt_limit, r.lambda_min, r.cells_per_wavelength,
+  return {m.name,
+          r.cells,
+          r.nodes,
+          r.bars,
+          r.memory_estimate_bytes,
+          r.steps,
+          r.result_estimate_bytes,
+          r.dt,
+          r.dt_limit,
+          r.lambda_min,
+          r.cells_per_wavelength,
           r.warnings};
 }
 
@@ -61,6 +72,7 @@ ReportFacts facts_of(const std::string& name, const v1::ValidationReport& report
           d.bars(),
           d.memory_estimate_bytes(),
           d.steps(),
+          d.result_estimate_bytes(),
           d.dt(),
           d.dt_limit(),
           d.lambda_min(),

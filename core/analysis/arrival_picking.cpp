@@ -38,6 +38,11 @@ std::optional<double> first_motion_time(std::span<const double> time, std::span<
 
 std::vector<double> envelope(std::span<const double> x) {
   const std::size_t n = x.size();
+  if (n < 2) {  // too short to transform: |x| is its own envelope
+    std::vector<double> out(n);
+    std::transform(x.begin(), x.end(), out.begin(), [](double v) { return std::abs(v); });
+    return out;
+  }
   std::size_t m = 1;
   while (m < 2 * n) m *= 2;  // zero padding keeps the circular wrap away
   std::vector<double> padded(m, 0.0);

@@ -91,6 +91,16 @@ bool Conversion::positive(const std::string& field, double v) {
   return true;
 }
 
+bool Conversion::short_text(const std::string& field, const std::string& text,
+                            std::size_t max) {
+  if (text.size() > max) {
+    add(field, "must be at most " + std::to_string(max) + " bytes, got " +
+                   std::to_string(text.size()));
+    return false;
+  }
+  return true;
+}
+
 bool Conversion::non_negative(const std::string& field, double v) {
   if (!std::isfinite(v) || !(v >= 0)) {
     add(field, "must be >= 0 and finite, got " + num(v));

@@ -58,6 +58,8 @@ struct Conversion {
   bool positive(const std::string& field, double v);
   bool non_negative(const std::string& field, double v);
   bool finite_point(const std::string& field, const Vec3& p);
+  /// At most `max` bytes.
+  bool short_text(const std::string& field, const std::string& text, std::size_t max);
   /// Finite, and min <= max on every axis.
   bool ordered_box(const std::string& field, const Box& b);
   /// Finite and inside the domain box (1e-9 L tolerance); not judged when the

@@ -91,9 +91,10 @@ void check_body_connected(Conversion& c) {
 void convert_name(Conversion& c) {
   c.model.name = c.s.name();
   c.model.description = c.s.description();
+  c.short_text("description", c.s.description(), kMaxDescriptionBytes);
   if (c.s.name().empty()) {
     c.add("name", "must not be empty");
-  } else if (!is_identifier(c.s.name(), true)) {
+  } else if (c.short_text("name", c.s.name(), kMaxNameBytes) && !is_identifier(c.s.name(), true)) {
     c.add("name", "must match [A-Za-z0-9_.-]+, got " + quoted(c.s.name()));
   }
 }
@@ -109,7 +110,13 @@ void convert_domain(Conversion& c) {
       ok = false;
     }
   }
-  ok = c.positive("domain.cell_size", d.cell_size()) && ok;
+  if (!c.positive("domain.cell_size", d.cell_size())) {
+    ok = false;
+  } else if (d.cell_size() < kMinCellSize || d.cell_size() > kMaxCellSize) {
+    c.add("domain.cell_size", "must be in [" + num(kMinCellSize) + ", " + num(kMaxCellSize) +
+                                  "] m (SI units), got " + num(d.cell_size()));
+    ok = false;
+  }
   ok = c.finite_point("domain.origin", to_vec(d.origin())) && ok;
   DomainModel& m = c.model.domain;
   m.origin = to_vec(d.origin());

@@ -12,6 +12,8 @@
 #include <string>
 #include <variant>
 
+#include "model/validate.hpp"
+
 namespace ldem {
 namespace {
 
@@ -196,6 +198,7 @@ void check_excitation(Conversion& c, const std::string& path, const v1::Excitati
     e.active_from = window.start_time;
     e.active_until =
         c.s.stages_size() > 0 ? window.end_time : std::numeric_limits<double>::infinity();
+    c.short_text(path + ".name", x.name(), kMaxNameBytes);
     e.name = x.name();
     e.amplitude = x.amplitude();
     c.finite_value(path + ".amplitude", x.amplitude());
@@ -272,7 +275,8 @@ void convert_excitations(Conversion& c) {
     const std::string path = at("stages", i);
     if (st.name().empty()) {
       c.add(path + ".name", "must not be empty");
-    } else if (!is_identifier(st.name(), true)) {
+    } else if (c.short_text(path + ".name", st.name(), kMaxNameBytes) &&
+               !is_identifier(st.name(), true)) {
       c.add(path + ".name", "must match [A-Za-z0-9_.-]+, got " + quoted(st.name()));
     } else if (const auto [it, fresh] = names.emplace(st.name(), i); !fresh) {
       c.add(path + ".name",

@@ -7,6 +7,8 @@
 #include <limits>
 #include <string>
 
+#include "model/validate.hpp"
+
 namespace ldem {
 namespace {
 
@@ -115,15 +117,25 @@ void convert_materials(Conversion& c) {
     const std::string path = at("materials", i);
     if (p.name().empty()) {
       c.add(path + ".name", "must not be empty");
+    } else if (!c.short_text(path + ".name", p.name(), kMaxNameBytes)) {
+      // too long to be a name: not indexed
     } else if (const auto it = c.material_index.find(p.name()); it != c.material_index.end()) {
       c.add(path + ".name",
             "duplicates materials[" + std::to_string(it->second) + "].name " + quoted(p.name()));
     } else if (i <= std::numeric_limits<std::uint16_t>::max()) {
       c.material_index.emplace(p.name(), static_cast<std::uint16_t>(i));
     }
-    c.positive(path + ".young_modulus", p.young_modulus());
+    if (c.positive(path + ".young_modulus", p.young_modulus()) &&
+        p.young_modulus() > kMaxYoungModulus) {
+      c.add(path + ".young_modulus",
+            "must be at most " + num(kMaxYoungModulus) + " Pa (diamond's is 1.2e12), got " +
+                num(p.young_modulus()) + ": is it in Pa?");
+    }
     const bool dilatation = check_poisson(c, path, p);
-    c.positive(path + ".density", p.density());
+    if (c.positive(path + ".density", p.density()) && p.density() > kMaxDensity) {
+      c.add(path + ".density", "must be at most " + num(kMaxDensity) +
+                                   " kg/m^3 (osmium's is 22590), got " + num(p.density()));
+    }
     c.non_negative(path + ".damping_ratio", p.damping_ratio());
     MaterialModel m;
     m.name = p.name();

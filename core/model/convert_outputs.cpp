@@ -15,6 +15,7 @@ namespace {
 
 void check_output_name(Conversion& c, const std::string& field, const std::string& name,
                        std::map<std::string, std::string>& seen) {
+  if (!c.short_text(field, name, kMaxNameBytes)) return;
   if (name.empty()) {
     c.add(field, "must not be empty");
   } else if (!is_identifier(name, false)) {
@@ -38,6 +39,24 @@ void convert_outputs(Conversion& c) {
   c.non_negative("outputs.probe_interval", o.probe_interval());
   m.probe_interval = o.probe_interval();
   std::map<std::string, std::string> names;  // name -> field path of its first use
+  // Counted before anything loops over them.
+  if (o.probes_size() > kMaxProbes) {
+    c.add("outputs.probes", "at most " + std::to_string(kMaxProbes) + " probes, got " +
+                                std::to_string(o.probes_size()) + " (use a line probe for a row)");
+    return;
+  }
+  if (o.lines_size() > kMaxLines) {
+    c.add("outputs.lines",
+          "at most " + std::to_string(kMaxLines) + " lines, got " + std::to_string(o.lines_size()));
+    return;
+  }
+  std::uint64_t line_points = 0;
+  for (const v1::LineProbe& l : o.lines()) line_points += l.count();
+  if (line_points > kMaxTotalLinePoints) {
+    c.add("outputs.lines", "at most " + std::to_string(kMaxTotalLinePoints) +
+                               " points on all lines together, got " +
+                               std::to_string(line_points));
+  }
   for (int i = 0; i < o.probes_size(); ++i) {
     const v1::PointProbe& p = o.probes(i);
     const std::string path = at("outputs.probes", i);
@@ -51,8 +70,9 @@ void convert_outputs(Conversion& c) {
     check_output_name(c, path + ".name", l.name(), names);
     c.inside_domain(path + ".start", to_vec(l.start()));
     c.inside_domain(path + ".end", to_vec(l.end()));
-    if (l.count() < 2) {
-      c.add(path + ".count", "must be >= 2, got " + std::to_string(l.count()));
+    if (l.count() < 2 || l.count() > kMaxLinePoints) {
+      c.add(path + ".count", "must be in [2, " + std::to_string(kMaxLinePoints) + "], got " +
+                                 std::to_string(l.count()));
     }
     m.lines.push_back({l.name(), to_vec(l.start()), to_vec(l.end()), l.count()});
   }

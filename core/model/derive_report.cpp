@@ -15,6 +15,7 @@
 #include "lattice/bar_strength.hpp"
 #include "lattice/fracture_energy_field.hpp"
 #include "lattice/memory_estimate.hpp"
+#include "model/result_estimate.hpp"
 #include "model/validate.hpp"
 
 namespace ldem {
@@ -74,6 +75,7 @@ void derive_report(Conversion& c) {
     dilatation |= m.has_dilatation();
   }
   r.memory_estimate_bytes = estimate_state_bytes(g, damage, dilatation);
+  r.result_estimate_bytes = estimate_result_bytes(c.model, estimate_steps(c.model));
 
   std::vector<bool> used(c.model.materials.size(), false);
   for (const std::uint16_t m : c.model.cell_material) {

@@ -157,6 +157,9 @@ struct OutputsModel {
 struct ModelReport {
   std::uint64_t cells = 0, nodes = 0, bars = 0;
   std::uint64_t memory_estimate_bytes = 0;
+  /// The result file's size (model/result_estimate.hpp): from the estimated
+  /// step count after validate(), from the real one after prepare().
+  std::uint64_t result_estimate_bytes = 0;
   /// A record of prepare()'s TimeStep (prepared_report()); zero after
   /// validate(). The solver reads the TimeStep, never these.
   double dt = 0;        // s

@@ -57,6 +57,9 @@ std::string format_report(const Model& model, const ModelReport& r) {
          box.min.y, box.max.y, box.min.z, box.max.z);
   append(out, "  memory:       %.1f MiB (estimate of the run's lattice and state)\n",
          static_cast<double>(r.memory_estimate_bytes) / (1024.0 * 1024.0));
+  append(out, "  result:       %.1f MiB (estimate of the result file%s)\n",
+         static_cast<double>(r.result_estimate_bytes) / (1024.0 * 1024.0),
+         r.steps > 0 ? "" : ", from an estimated step count");
   if (model.fixed_dt) {
     append(out, "  time step:    dt = %.4e s (fixed), stability limit %.4e s (%.0f%% of it)\n",
            r.dt, r.dt_limit, r.dt_limit > 0 ? 100 * r.dt / r.dt_limit : 0.0);

@@ -44,6 +44,23 @@ Result<Model> validate(const v1::Scenario& scenario);
 inline constexpr std::uint64_t kMaxNodes = std::uint64_t{1} << 31;
 /// The most snapshot times a scenario may request.
 inline constexpr int kMaxSnapshots = 1000;
+/// Caps on what a scenario may hold, checked before anything loops over it
+/// (a request is small; these keep one from pinning a core or filling a disk).
+inline constexpr std::size_t kMaxNameBytes = 256;  // every name: scenario, material, probe, ...
+inline constexpr std::size_t kMaxDescriptionBytes = 64 * 1024;
+inline constexpr int kMaxProbes = 5000;
+inline constexpr int kMaxLines = 1000;
+inline constexpr std::uint32_t kMaxLinePoints = 100000;    // per line
+inline constexpr std::uint64_t kMaxTotalLinePoints = 1000000;  // all lines together
+/// Young's modulus above this is refused: diamond's is 1.2e12 Pa, and the
+/// lattice's stiffness times its strains must stay far inside double range.
+inline constexpr double kMaxYoungModulus = 1e15;
+/// Densities above this are refused (osmium's is 22,590 kg/m^3).
+inline constexpr double kMaxDensity = 1e5;
+/// Cell sizes outside [kMinCellSize, kMaxCellSize] m are refused: the nodes'
+/// masses (rho L^3) and the bars' stiffnesses must stay well inside double range.
+inline constexpr double kMinCellSize = 1e-6;
+inline constexpr double kMaxCellSize = 1e6;
 /// Below this many cells per shortest wavelength a warning is given
 /// (Aberg's rule, used in the paper).
 inline constexpr double kMinCellsPerWavelength = 8;

@@ -13,6 +13,7 @@
 
 #include "lattice/bar_strength.hpp"
 #include "model/field_text.hpp"
+#include "model/result_estimate.hpp"
 #include "solver/stable_step.hpp"
 
 namespace ldem {
@@ -142,6 +143,12 @@ Result<Prepared> prepare(const Model& model) {
   Findings f;
   check_nodes(model, p.lattice, f);
   const StabilityEstimate est = estimate_stability(p.lattice);
+  if (!std::isfinite(est.omega_max)) {
+    f.add("materials", "the stability estimate overflowed (omega_max = " + num(est.omega_max) +
+                           "): a material's stiffness or density is outside the range the "
+                           "lattice's arithmetic holds");
+    return Status::invalid_argument(std::move(f.violations));
+  }
   if (!(est.dt_limit > 0) || !std::isfinite(est.dt_limit)) {
     f.add("constraints", "every degree of freedom is held at zero: nothing can move");
     return Status::invalid_argument(std::move(f.violations));
@@ -153,7 +160,11 @@ Result<Prepared> prepare(const Model& model) {
                                "leave fixed_dt unset for safety_factor x the limit");
   }
   const double dt = model.fixed_dt.value_or(model.safety_factor * est.dt_limit);
-  if (model.end_time / dt > kMaxSteps) {
+  if (model.end_time < dt) {
+    f.add("time.end_time", num(model.end_time) + " s is shorter than one time step (dt = " +
+                               sci(dt) + " s): the run would record nothing; use a longer "
+                               "end_time or smaller cells");
+  } else if (model.end_time / dt > kMaxSteps) {
     f.add("time.end_time", num(model.end_time) + " s at dt = " + sci(dt) + " s needs " +
                                num(model.end_time / dt) + " steps; at most 2^53");
   }
@@ -170,6 +181,7 @@ ModelReport prepared_report(const Model& model, const Prepared& prepared) {
   r.dt = prepared.time_step.dt;
   r.dt_limit = prepared.time_step.limit;
   r.steps = prepared.time_step.steps;
+  r.result_estimate_bytes = estimate_result_bytes(model, r.steps);
   r.warnings.insert(r.warnings.end(), prepared.warnings.begin(), prepared.warnings.end());
   return r;
 }

@@ -60,5 +60,13 @@ TEST(ArrivalPicking, ZeroTraceHasNoPick) {
   EXPECT_FALSE(group_arrival_time(t, x, 0.1).has_value());
 }
 
+// A run of zero or one step records one sample or none: no transform, no crash.
+TEST(Envelope, OfASeriesTooShortToTransformIsItsMagnitude) {
+  EXPECT_TRUE(envelope(std::vector<double>{}).empty());
+  EXPECT_EQ(envelope(std::vector<double>{-2.5}), std::vector<double>{2.5});
+  const std::vector<double> t{0.0}, x{0.0};
+  EXPECT_FALSE(group_arrival_time(t, x, 0.1).has_value());
+}
+
 }  // namespace
 }  // namespace ldem

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -16,6 +17,8 @@
 #include "lattice/lattice_grid.hpp"
 #include "lattice/memory_estimate.hpp"
 #include "model/report.hpp"
+#include "model/result_estimate.hpp"
+#include "run/run.hpp"
 #include "solver/prepare.hpp"
 #include "support/scenario_files.hpp"
 
@@ -640,6 +643,70 @@ const InvalidCase kInvalidCases[] = {
     {"NegativeSnapshotTime",
      [](v1::Scenario& s) { s.mutable_outputs()->set_snapshot_times(0, -1); },
      "outputs.snapshot_times[0]"},
+    // Caps and ranges checked before anything loops or allocates (issue 13).
+    {"CellSizeBeyondTheSiRange", [](v1::Scenario& s) { s.mutable_domain()->set_cell_size(1e12); },
+     "domain.cell_size"},
+    {"CellSizeBelowTheSiRange", [](v1::Scenario& s) { s.mutable_domain()->set_cell_size(1e-9); },
+     "domain.cell_size"},
+    {"EndTimeShorterThanOneStep",
+     [](v1::Scenario& s) {
+       s.mutable_time()->set_end_time(1e-6);
+       s.mutable_outputs()->clear_snapshot_times();
+     },
+     "time.end_time"},
+    {"YoungModulusOutOfAnyMaterialsRange",
+     [](v1::Scenario& s) { s.mutable_materials(0)->set_young_modulus(1e308); },
+     "materials[0].young_modulus"},
+    {"DensityOutOfAnyMaterialsRange",
+     [](v1::Scenario& s) { s.mutable_materials(0)->set_density(1e7); }, "materials[0].density"},
+    {"LineWithTwoBillionPoints",
+     [](v1::Scenario& s) { s.mutable_outputs()->mutable_lines(0)->set_count(2000000000); },
+     "outputs.lines[0].count"},
+    {"LinesWithTooManyPointsTogether",
+     [](v1::Scenario& s) {
+       for (int i = 0; i < 11; ++i) {
+         v1::LineProbe* l = s.mutable_outputs()->add_lines();
+         *l = s.outputs().lines(0);
+         l->set_name("l" + std::to_string(i));
+         l->set_count(100000);
+       }
+     },
+     "outputs.lines"},
+    {"TooManyProbes",
+     [](v1::Scenario& s) {
+       for (int i = 0; i < kMaxProbes; ++i) {
+         v1::PointProbe* p = s.mutable_outputs()->add_probes();
+         *p = s.outputs().probes(0);
+         p->set_name("p" + std::to_string(i));
+       }
+     },
+     "outputs.probes"},
+    {"TooManyLines",
+     [](v1::Scenario& s) {
+       for (int i = 0; i < kMaxLines; ++i) {
+         v1::LineProbe* l = s.mutable_outputs()->add_lines();
+         *l = s.outputs().lines(0);
+         l->set_name("l" + std::to_string(i));
+       }
+     },
+     "outputs.lines"},
+    {"LongScenarioName", [](v1::Scenario& s) { s.set_name(std::string(kMaxNameBytes + 1, 'a')); },
+     "name"},
+    {"LongDescription",
+     [](v1::Scenario& s) { s.set_description(std::string(kMaxDescriptionBytes + 1, 'a')); },
+     "description"},
+    {"LongMaterialName",
+     [](v1::Scenario& s) {
+       const std::string name(kMaxNameBytes + 1, 'm');
+       s.mutable_materials(0)->set_name(name);
+       s.set_ground_material(name);
+     },
+     "materials[0].name"},
+    {"LongProbeName",
+     [](v1::Scenario& s) {
+       s.mutable_outputs()->mutable_probes(0)->set_name(std::string(15 << 20, 'p'));
+     },
+     "outputs.probes[0].name"},
     {"TooManySnapshots",
      [](v1::Scenario& s) {
        for (int i = 0; i < 1000; ++i) {
@@ -688,6 +755,37 @@ TEST(Validate, RemovedRegionMarksItsCellsAndKeepsTheRestConnected) {
   std::size_t removed = 0;
   for (std::uint16_t c : m->cell_material) removed += c == kRemovedCell;
   EXPECT_EQ(removed, 2u * 2 * 3);  // x cells 4, 5; y cells 0, 1; z cells 3, 4, 5
+}
+
+// The result-size estimate against the file a run writes: the estimate is of
+// the uncompressed records, so it may exceed the file (compressed cell map,
+// HDF5's chunking) but never by much less, and the validator's estimated step
+// count errs towards more steps than the lattice's own limit gives.
+TEST(Validate, ResultEstimateBoundsTheFileTheRunWrites) {
+  v1::Scenario s = small_valid();
+  s.mutable_outputs()->clear_snapshot_times();  // keep the run short: records only
+  const Result<Model> validated = validate(s);
+  ASSERT_TRUE(validated.ok()) << validated.status().to_string();
+  const Result<Model> prepared = checked(s);
+  ASSERT_TRUE(prepared.ok()) << prepared.status().to_string();
+  EXPECT_GE(validated->report.result_estimate_bytes, prepared->report.result_estimate_bytes);
+  EXPECT_GE(estimate_steps(validated.value()), prepared->report.steps);
+
+  const std::filesystem::path out =
+      std::filesystem::path(testing::TempDir()) / ("estimate_" + std::to_string(getpid()) + ".h5");
+  RunObserver quiet;
+  RunRequest request;
+  request.model = &prepared.value();
+  request.output = out;
+  const Result<RunOutcome> ran = run(request, quiet);
+  ASSERT_TRUE(ran.ok()) << ran.status().to_string();
+  const double file = double(std::filesystem::file_size(out));
+  std::filesystem::remove(out);
+  const double estimate = double(prepared->report.result_estimate_bytes);
+  // HDF5's metadata (groups, attributes, the scenario text) is ~tens of KiB
+  // on top of a small run's records.
+  EXPECT_LT(file, estimate + 256 * 1024) << "estimate " << estimate << " B, file " << file << " B";
+  EXPECT_GT(file, 0.5 * estimate) << "estimate " << estimate << " B, file " << file << " B";
 }
 
 TEST(Validate, ModelLargerThanTheMachineIsResourceExhaustedBeforeAnythingIsAllocated) {

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "auth.hpp"
@@ -34,6 +35,7 @@ sigset_t stop_signals() {
   sigemptyset(&set);
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGHUP);  // not a stop: reloads the tokens file
   return set;
 }
 
@@ -78,15 +80,18 @@ int run_daemon(const v1::DaemonConfig& config) {
     spdlog::critical("{}", store.status().to_string());
     return 1;
   }
-  Authenticator auth;
+  std::optional<Authenticator> tokens_auth;
   if (!config.tokens_file().empty()) {
-    auto loaded = Authenticator::from_file(config.tokens_file());
+    auto loaded = read_tokens_file(config.tokens_file());
     if (!loaded.ok()) {
       spdlog::critical("{}", loaded.status().to_string());
       return 1;
     }
-    auth = std::move(loaded).value();
+    tokens_auth.emplace(std::move(loaded).value());
   }
+  Authenticator anonymous;
+  Authenticator& auth = tokens_auth ? *tokens_auth : anonymous;
+  for (const std::string& warning : exposure_warnings(config)) spdlog::warn("{}", warning);
   EventLog log(*store.value());
   Metrics metrics;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
@@ -151,7 +156,21 @@ int run_daemon(const v1::DaemonConfig& config) {
 
   const sigset_t signals = stop_signals();
   int signal = 0;
-  while (sigwait(&signals, &signal) != 0) {
+  while (sigwait(&signals, &signal) != 0 || signal == SIGHUP) {
+    if (signal != SIGHUP) continue;
+    if (config.tokens_file().empty()) {
+      spdlog::info("SIGHUP received: no tokens file to reload");
+      continue;
+    }
+    // A bad file keeps the tokens in use: a typo must not lock everyone out.
+    auto reloaded = read_tokens_file(config.tokens_file());
+    const Status replaced =
+        reloaded.ok() ? auth.replace(std::move(reloaded).value()) : reloaded.status();
+    if (replaced.ok()) {
+      spdlog::info("SIGHUP received: reloaded the tokens file {}", config.tokens_file());
+    } else {
+      spdlog::error("SIGHUP received: kept the previous tokens: {}", replaced.to_string());
+    }
   }
   spdlog::info("{} received: stopping (running jobs go back to the queue)", ::strsignal(signal));
   service.stop_accepting();

@@ -3,7 +3,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <google/protobuf/util/message_differencer.h>
+
+#include <chrono>
 #include <functional>
+#include <map>
 #include <new>
 #include <random>
 
@@ -21,6 +25,17 @@ namespace {
 constexpr int kDefaultPageSize = 50;
 constexpr int kMaxPageSize = 1000;
 constexpr std::size_t kMaxRequestIdBytes = 128;
+constexpr int kMaxLabels = 64;
+
+// Whether `request` repeats the one that made `job` (stored with `scenario`).
+bool same_request(const v1::Job& job, const std::optional<v1::Scenario>& scenario,
+                  const v1::SubmitJobRequest& request) {
+  if (!scenario || job.priority() != request.priority()) return false;
+  const std::map<std::string, std::string> a(job.labels().begin(), job.labels().end());
+  const std::map<std::string, std::string> b(request.labels().begin(), request.labels().end());
+  return a == b &&
+         google::protobuf::util::MessageDifferencer::Equals(*scenario, request.scenario());
+}
 
 // Job ids: 16 random bytes as hex (URL-safe, unguessable, so that ids do not
 // reveal other owners' jobs).
@@ -86,7 +101,8 @@ JobServiceImpl::JobServiceImpl(const v1::DaemonConfig& config, const Authenticat
       store_(store),
       log_(log),
       scheduler_(scheduler),
-      paths_(std::move(paths)) {}
+      paths_(std::move(paths)),
+      admission_(config.limits().admission_threads(), config.limits().max_pending_validations()) {}
 
 std::optional<v1::Job> JobServiceImpl::owned_job(grpc::CallbackServerContext& context,
                                                  const std::string& job_id, grpc::Status& error) {
@@ -144,6 +160,31 @@ grpc::Status JobServiceImpl::check_limits(grpc::CallbackServerContext& context,
   return grpc::Status::OK;
 }
 
+grpc::Status JobServiceImpl::check_estimates(grpc::CallbackServerContext& context,
+                                             const ModelReport& report) {
+  const auto& limits = config_.limits();
+  const auto over = [&](const char* quantity, const char* what, std::uint64_t estimate,
+                        std::uint64_t limit, const char* key) {
+    return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        std::string("the scenario ") + what + " about " + std::to_string(estimate) +
+                            " bytes; this server's limit is " + std::to_string(limit) +
+                            " bytes (limits." + key + ")",
+                        "OVER_LIMIT",
+                        {{"quantity", quantity},
+                         {"estimate", std::to_string(estimate)},
+                         {"limit", std::to_string(limit)}});
+  };
+  if (limits.max_memory_bytes() > 0 && report.memory_estimate_bytes > limits.max_memory_bytes()) {
+    return over("memory_bytes", "needs", report.memory_estimate_bytes, limits.max_memory_bytes(),
+                "max_memory_bytes");
+  }
+  if (limits.max_result_bytes() > 0 && report.result_estimate_bytes > limits.max_result_bytes()) {
+    return over("result_bytes", "writes a result of", report.result_estimate_bytes,
+                limits.max_result_bytes(), "max_result_bytes");
+  }
+  return grpc::Status::OK;
+}
+
 grpc::Status JobServiceImpl::submit(grpc::CallbackServerContext& context,
                                     const v1::SubmitJobRequest& request, v1::Job& response) {
   grpc::Status error;
@@ -159,6 +200,11 @@ grpc::Status JobServiceImpl::submit(grpc::CallbackServerContext& context,
     return invalid(context, "request_id",
                    "must be at most 128 bytes, got " + std::to_string(request.request_id().size()));
   }
+  if (request.labels_size() > kMaxLabels) {
+    return invalid(context, "labels",
+                   "at most " + std::to_string(kMaxLabels) + " labels, got " +
+                       std::to_string(request.labels_size()));
+  }
   for (const auto& [key, value] : request.labels()) {
     const bool key_ok =
         !key.empty() && key.size() <= 63 &&
@@ -170,13 +216,24 @@ grpc::Status JobServiceImpl::submit(grpc::CallbackServerContext& context,
       return invalid(context, "labels[" + key + "]", "values must be at most 255 bytes");
     }
   }
-  // AIP-155: a request id seen before gives back its job, whatever else the
-  // request says.
+  // AIP-155: a retry (the same request id with the same request) gives back
+  // the job of the first; the id reused for another request is an error.
   if (!request.request_id().empty()) {
     auto existing = store_.find_by_request(*owner, request.request_id());
     if (!existing.ok()) return to_grpc(context, existing.status());
     if (existing.value()) {
-      response = *std::move(existing).value();
+      const v1::Job& job = *existing.value();
+      auto first = store_.scenario(job.job_id());
+      if (!first.ok()) return to_grpc(context, first.status());
+      if (!same_request(job, first.value(), request)) {
+        return error_status(context, grpc::StatusCode::ALREADY_EXISTS,
+                            "request_id " + request.request_id() + " was used for job " +
+                                job.job_id() +
+                                " with a different scenario, labels or priority; use a new "
+                                "request_id for a new request",
+                            "REQUEST_ID_REUSED", {{"job_id", job.job_id()}});
+      }
+      response = job;
       return grpc::Status::OK;
     }
   }
@@ -190,17 +247,20 @@ grpc::Status JobServiceImpl::submit(grpc::CallbackServerContext& context,
   }
   const auto& report = model->report;
   const auto& config_limits = config_.limits();
-  if (config_limits.max_memory_bytes() > 0 &&
-      report.memory_estimate_bytes > config_limits.max_memory_bytes()) {
+  if (grpc::Status over = check_estimates(context, report); !over.ok()) return over;
+  const std::uint64_t request_bytes = request.scenario().ByteSizeLong();
+  const auto stored = store_.stored_bytes(*owner);
+  if (!stored.ok()) return to_grpc(context, stored.status());
+  if (stored.value() + request_bytes > config_limits.max_stored_bytes_per_owner()) {
     return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
-                        "the scenario needs about " + std::to_string(report.memory_estimate_bytes) +
-                            " bytes of memory; this server's limit is " +
-                            std::to_string(config_limits.max_memory_bytes()) +
-                            " bytes (limits.max_memory_bytes)",
-                        "OVER_LIMIT",
-                        {{"quantity", "memory_bytes"},
-                         {"estimate", std::to_string(report.memory_estimate_bytes)},
-                         {"limit", std::to_string(config_limits.max_memory_bytes())}});
+                        "your stored jobs take " + std::to_string(stored.value()) +
+                            " bytes; with this scenario's " + std::to_string(request_bytes) +
+                            " that passes this server's limit of " +
+                            std::to_string(config_limits.max_stored_bytes_per_owner()) +
+                            " (limits.max_stored_bytes_per_owner); delete ended jobs first",
+                        "STORAGE_LIMIT",
+                        {{"stored_bytes", std::to_string(stored.value())},
+                         {"limit", std::to_string(config_limits.max_stored_bytes_per_owner())}});
   }
   const auto queued_count = store_.count_queued(*owner);
   if (!queued_count.ok()) return to_grpc(context, queued_count.status());
@@ -374,28 +434,72 @@ grpc::ServerWriteReactor<v1::ResultChunk>* JobServiceImpl::FetchResult(
                       job->result().sha256(), config_.fetch_chunk_bytes());
 }
 
+// A unary call answered from an admission thread: a client that leaves (or
+// whose deadline passes) stops the validation through `stop`.
+class ValidateReactor final : public grpc::ServerUnaryReactor {
+ public:
+  void OnCancel() override { stop.request_stop(); }
+  void OnDone() override { delete this; }
+  std::stop_source stop;
+};
+
 grpc::ServerUnaryReactor* JobServiceImpl::ValidateScenario(
     grpc::CallbackServerContext* context, const v1::ValidateScenarioRequest* request,
     v1::ValidationReport* response) {
-  return reply(context, guarded(*context, [&] {
-                 grpc::Status error;
-                 if (!auth_.owner(*context, &error)) return error;
-                 if (!request->has_scenario()) return invalid(*context, "scenario", "is required");
-                 grpc::Status limits = check_limits(*context, request->scenario());
-                 if (!limits.ok()) return limits;
-                 // The full report: validate(), then what prepare() derives.
-                 Result<Model> model = validate(request->scenario());
-                 if (model.ok()) {
-                   const Result<Prepared> prepared = prepare(model.value());
-                   if (prepared.ok()) {
-                     model->report = prepared_report(model.value(), prepared.value());
-                   } else {
-                     model = prepared.status();
-                   }
-                 }
-                 *response = validation_report(model);
-                 return grpc::Status::OK;
-               }));
+  // The cheap checks here, on the serving thread: who calls, and what the
+  // grid alone says of the size.
+  const grpc::Status checked = guarded(*context, [&] {
+    grpc::Status error;
+    if (!auth_.owner(*context, &error)) return error;
+    if (!request->has_scenario()) return invalid(*context, "scenario", "is required");
+    return check_limits(*context, request->scenario());
+  });
+  if (!checked.ok()) return reply(context, checked);
+  // The rest (the cell map, the lattice and its stability estimate) on an
+  // admission thread, within the deadline.
+  auto* reactor = new ValidateReactor;
+  const auto& limits = config_.limits();
+  auto deadline = AdmissionPool::Clock::now() +
+                  std::chrono::duration_cast<AdmissionPool::Clock::duration>(
+                      std::chrono::duration<double>(limits.validation_timeout_seconds()));
+  const auto client_left = [context] { return context->IsCancelled(); };
+  auto task = [this, context, request, response, reactor, client_left](std::stop_token stop) {
+    reactor->Finish(guarded(*context, [&] {
+      Result<Model> model = validate(request->scenario());
+      if (model.ok() && !stop.stop_requested()) {
+        const Result<Prepared> prepared = prepare(model.value(), stop);
+        if (prepared.ok()) {
+          model->report = prepared_report(model.value(), prepared.value());
+        } else {
+          model = prepared.status();
+        }
+      }
+      if (stop.stop_requested()) {
+        if (client_left()) {
+          return grpc::Status(grpc::StatusCode::CANCELLED, "the client cancelled the call");
+        }
+        return error_status(*context, grpc::StatusCode::DEADLINE_EXCEEDED,
+                            "validation took longer than this server's limit of " +
+                                std::to_string(config_.limits().validation_timeout_seconds()) +
+                                " s (limits.validation_timeout_seconds)",
+                            "VALIDATION_TIMEOUT");
+      }
+      if (model.ok()) {
+        if (grpc::Status over = check_estimates(*context, model->report); !over.ok()) return over;
+      }
+      *response = validation_report(model);
+      return grpc::Status::OK;
+    }));
+  };
+  if (!admission_.submit(std::move(task), deadline, reactor->stop)) {
+    reactor->Finish(error_status(*context, grpc::StatusCode::RESOURCE_EXHAUSTED,
+                                 "this server is validating " +
+                                     std::to_string(limits.max_pending_validations()) +
+                                     " scenarios already; try again shortly "
+                                     "(limits.max_pending_validations)",
+                                 "ADMISSION_BUSY"));
+  }
+  return reactor;
 }
 
 }  // namespace ldem::server

@@ -5,11 +5,13 @@
 
 #include <atomic>
 
+#include "admission_pool.hpp"
 #include "auth.hpp"
 #include "event_log.hpp"
 #include "job_store.hpp"
 #include "ldem/v1/daemon_config.pb.h"
 #include "ldem/v1/service.grpc.pb.h"
+#include "model/model.hpp"
 #include "scheduler.hpp"
 
 namespace ldem::server {
@@ -55,6 +57,8 @@ class JobServiceImpl final : public v1::JobService::CallbackService {
                                    grpc::Status& error);
   /// The server's limits on the scenario's size; OK when within them.
   grpc::Status check_limits(grpc::CallbackServerContext& context, const v1::Scenario& scenario);
+  /// The server's limits on the validator's memory and result estimates.
+  grpc::Status check_estimates(grpc::CallbackServerContext& context, const ModelReport& report);
 
   const v1::DaemonConfig& config_;
   const Authenticator& auth_;
@@ -63,6 +67,9 @@ class JobServiceImpl final : public v1::JobService::CallbackService {
   Scheduler& scheduler_;
   const JobPaths paths_;
   std::atomic<bool> accepting_{true};
+  // Last, so that it is destroyed first: its threads answer calls through
+  // the members above.
+  AdmissionPool admission_;
 };
 
 }  // namespace ldem::server

@@ -416,12 +416,22 @@ Result<JobPage> JobStore::list(const ListQuery& query) {
   return page;
 }
 
-Result<std::optional<v1::Job>> JobStore::next_queued() {
+Result<std::vector<v1::Job>> JobStore::queue_heads() {
   std::lock_guard lock(reader_->mutex);
   Statement q(reader_->db,
-              "SELECT job FROM jobs WHERE state = ? ORDER BY priority DESC, row ASC LIMIT 1");
+              "SELECT job FROM (SELECT job, row, ROW_NUMBER() OVER (PARTITION BY owner ORDER BY "
+              "priority DESC, row ASC) AS place FROM jobs WHERE state = ?) WHERE place = 1 "
+              "ORDER BY row ASC");
   q.bind(1, std::int64_t(v1::Job::QUEUED));
-  return one_job(q, "the next queued job");
+  return all_jobs(q, "the heads of the owners' queues");
+}
+
+Result<std::uint64_t> JobStore::stored_bytes(const std::string& owner) {
+  std::lock_guard lock(reader_->mutex);
+  Statement q(reader_->db,
+              "SELECT COALESCE(SUM(LENGTH(scenario) + LENGTH(job)), 0) FROM jobs WHERE owner = ?");
+  q.bind(1, owner);
+  return one_count(q, "the stored bytes of " + owner);
 }
 
 Result<std::vector<v1::Job>> JobStore::in_state(v1::Job::State state) {

@@ -77,8 +77,11 @@ class JobStore {
   Result<std::uint64_t> last_sequence(const std::string& job_id);
 
   Result<JobPage> list(const ListQuery& query);
-  /// The QUEUED job to run next: highest priority, then oldest.
-  Result<std::optional<v1::Job>> next_queued();
+  /// Each owner's next QUEUED job (its highest priority, then its oldest):
+  /// the candidates of fair share, oldest first.
+  Result<std::vector<v1::Job>> queue_heads();
+  /// Bytes of the scenarios stored for `owner`'s jobs, of every state.
+  Result<std::uint64_t> stored_bytes(const std::string& owner);
   Result<std::vector<v1::Job>> in_state(v1::Job::State state);
   Result<std::uint64_t> count_queued(const std::string& owner);
   Result<std::map<v1::Job::State, std::uint64_t>> count_by_state();

@@ -28,7 +28,9 @@ int main(int argc, char** argv) {
   // bound to CLI11 directly.
   std::string listen, data_dir, tls_cert, tls_key, tokens, log_level, log_format;
   unsigned concurrency = 0, worker_threads = 0, max_attempts = 0, max_queued = 0, metrics_port = 0;
-  std::uint64_t max_nodes = 0, max_memory = 0, worker_memory = 0, retention_bytes = 0;
+  std::uint64_t max_nodes = 0, max_memory = 0, max_result = 0, worker_memory = 0,
+                retention_bytes = 0;
+  bool insecure_anonymous = false, insecure_plaintext_tokens = false;
   double checkpoint_interval = 0, progress_interval = 0, retention_days = 0;
   app.add_option("-c,--config", config_file, "DaemonConfig file (protobuf text format)");
   app.add_option("--listen", listen, "host:port to serve gRPC on [127.0.0.1:50551]");
@@ -37,8 +39,12 @@ int main(int argc, char** argv) {
   app.add_option("--concurrency", concurrency, "Jobs run at once [1]");
   app.add_option("--worker-threads", worker_threads, "OpenMP threads per job [all cores]");
   app.add_option("--max-attempts", max_attempts, "Starts of a job before it fails [3]");
-  app.add_option("--max-nodes", max_nodes, "Largest scenario in lattice nodes [no limit]");
-  app.add_option("--max-memory-bytes", max_memory, "Largest scenario memory estimate [no limit]");
+  app.add_option("--max-nodes", max_nodes,
+                 "Largest scenario in lattice nodes [the memory limit / 256 B]");
+  app.add_option("--max-memory-bytes", max_memory,
+                 "Largest scenario memory estimate [half the physical memory]");
+  app.add_option("--max-result-bytes", max_result,
+                 "Largest result-size estimate [a quarter of data-dir's free space]");
   app.add_option("--max-queued-per-owner", max_queued, "Queued jobs per owner [1000]");
   app.add_option("--checkpoint-interval", checkpoint_interval,
                  "Seconds between checkpoints; negative: none [60]");
@@ -55,6 +61,10 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off [info]");
   app.add_option("--log-format", log_format, "text or json [text]");
   app.add_option("--metrics-port", metrics_port, "Prometheus metrics port [none]");
+  app.add_flag("--insecure-allow-anonymous", insecure_anonymous,
+               "Serve TLS without tokens on a non-loopback address (anonymous full access)");
+  app.add_flag("--insecure-allow-plaintext-tokens", insecure_plaintext_tokens,
+               "Take bearer tokens without TLS on a non-loopback address (cleartext)");
   app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
 
   int worker_fd = -1;
@@ -75,6 +85,7 @@ int main(int argc, char** argv) {
   flags.set_max_attempts(max_attempts);
   limits->set_max_nodes(max_nodes);
   limits->set_max_memory_bytes(max_memory);
+  limits->set_max_result_bytes(max_result);
   limits->set_max_queued_per_owner(max_queued);
   flags.set_checkpoint_interval_seconds(checkpoint_interval);
   flags.set_worker_memory_limit_bytes(worker_memory);
@@ -87,6 +98,8 @@ int main(int argc, char** argv) {
   flags.set_log_level(log_level);
   flags.set_log_format(log_format);
   flags.set_metrics_port(metrics_port);
+  flags.set_insecure_allow_anonymous(insecure_anonymous);
+  flags.set_insecure_allow_plaintext_tokens(insecure_plaintext_tokens);
 
   ldem::v1::DaemonConfig config;
   if (!config_file.empty()) {

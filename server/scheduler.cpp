@@ -123,12 +123,17 @@ bool Scheduler::start_next() {
     std::lock_guard lock(mutex_);
     if (stopping_ || running_.size() >= config_.concurrency()) return false;
   }
-  const auto queued = store_.next_queued();
-  if (!queued.ok()) {
-    spdlog::error("cannot read the queue: {}", queued.status().to_string());
+  const auto heads = store_.queue_heads();
+  if (!heads.ok()) {
+    spdlog::error("cannot read the queue: {}", heads.status().to_string());
     return false;
   }
-  const std::optional<v1::Job>& next = queued.value();
+  std::optional<v1::Job> next;
+  {
+    std::lock_guard lock(mutex_);
+    next = pick_fair_share(heads.value(), last_starts_);
+    if (next) last_starts_[next->owner()] = ++starts_;
+  }
   if (!next) return false;
   const std::string id = next->job_id();
   const fs::path checkpoint = paths_.checkpoint(id);

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "event_log.hpp"
+#include "fair_share.hpp"
 #include "job_state.hpp"
 #include "job_store.hpp"
 #include "ldem/v1/daemon_config.pb.h"
@@ -107,6 +108,8 @@ class Scheduler {
   std::mutex mutex_;      // the fields below
   std::condition_variable changed_;
   std::map<std::string, Running> running_;
+  LastStarts last_starts_;  // fair share: when each owner's jobs last started
+  std::uint64_t starts_ = 0;
   bool wake_ = false;
   bool stopping_ = false;
   std::thread thread_;

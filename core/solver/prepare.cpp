@@ -137,12 +137,15 @@ TimeStep time_step_for(const Model& model, double limit) {
   return t;
 }
 
-Result<Prepared> prepare(const Model& model) {
+Result<Prepared> prepare(const Model& model, std::stop_token stop) {
+  const auto cancelled = [] { return Status(StatusCode::kCancelled, "validation cancelled"); };
   Prepared p;
   p.lattice = assemble(model);
+  if (stop.stop_requested()) return cancelled();
   Findings f;
   check_nodes(model, p.lattice, f);
-  const StabilityEstimate est = estimate_stability(p.lattice);
+  const StabilityEstimate est = estimate_stability(p.lattice, 80, stop);
+  if (est.cancelled) return cancelled();
   if (!std::isfinite(est.omega_max)) {
     f.add("materials", "the stability estimate overflowed (omega_max = " + num(est.omega_max) +
                            "): a material's stiffness or density is outside the range the "
@@ -160,9 +163,11 @@ Result<Prepared> prepare(const Model& model) {
                                "leave fixed_dt unset for safety_factor x the limit");
   }
   const double dt = model.fixed_dt.value_or(model.safety_factor * est.dt_limit);
-  if (model.end_time < dt) {
-    f.add("time.end_time", num(model.end_time) + " s is shorter than one time step (dt = " +
-                               sci(dt) + " s): the run would record nothing; use a longer "
+  // (An end time of 0, which validate() refuses, is a model only prepared, never run.)
+  if (model.end_time > 0 && model.end_time < dt) {
+    f.add("time.end_time", num(model.end_time) +
+                               " s is shorter than one time step (dt = " + sci(dt) +
+                               " s): the run would record nothing; use a longer "
                                "end_time or smaller cells");
   } else if (model.end_time / dt > kMaxSteps) {
     f.add("time.end_time", num(model.end_time) + " s at dt = " + sci(dt) + " s needs " +

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <stop_token>
 #include <string>
 #include <vector>
 
@@ -40,8 +41,9 @@ struct Prepared {
 ///
 /// Cost: the lattice (about the run's own size) and a Lanczos estimate of the
 /// highest frequency (80 force sweeps at most). Deterministic, and the same
-/// for any thread count.
-Result<Prepared> prepare(const Model& model);
+/// for any thread count. A stop requested through `stop` (a client that left,
+/// an admission deadline) ends it between the Lanczos steps with kCancelled.
+Result<Prepared> prepare(const Model& model, std::stop_token stop = {});
 
 /// validate()'s report of `model` completed with what prepare() derived: the
 /// time step, its limit and the step count, and the lattice's warnings after

@@ -85,7 +85,8 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 
 }  // namespace
 
-StabilityEstimate estimate_stability(const Lattice& lattice, int max_iterations) {
+StabilityEstimate estimate_stability(const Lattice& lattice, int max_iterations,
+                                     std::stop_token stop) {
   DofSpace space(lattice);
   const std::size_t n = space.size();
   // A deterministic start vector with components of every wavelength.
@@ -106,6 +107,10 @@ StabilityEstimate estimate_stability(const Lattice& lattice, int max_iterations)
   double beta_prev = 0;
   double theta = 0, bound = 0;
   for (int it = 0; it < max_iterations; ++it) {
+    if (stop.stop_requested()) {
+      est.cancelled = true;
+      return est;
+    }
     space.apply(q, w);
     const double a = dot(w, q);
     for (std::size_t i = 0; i < n; ++i) w[i] -= a * q[i] + beta_prev * q_prev[i];

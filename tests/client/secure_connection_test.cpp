@@ -22,8 +22,10 @@ class SecureConnection : public ldem::testing::RemoteCliTest {
  protected:
   void SetUp() override {
     RemoteCliTest::SetUp();
-    tokens_ = write("tokens", "# token owner\nalice-token alice\nbob-token bob\n");
-    alice_ = write("alice.token", "alice-token\n");
+    tokens_ =
+        write("tokens", "# token owner\nalice-token-5b7e31c0 alice\nbob-token-0d94aa17 bob\n");
+    chmod(tokens_.c_str(), 0600);
+    alice_ = write("alice.token", "alice-token-5b7e31c0\n");
     chmod(alice_.c_str(), 0600);
   }
   fs::path scenario() { return write("small_valid.textproto", small_scenario()); }
@@ -43,7 +45,7 @@ TEST_F(SecureConnection, TheTokenComesFromTheFlagTheEnvironmentOrTheConfigFile) 
   ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
   const std::string job_id = lines_of(submitted.out).front();
 
-  ::setenv("LDEM_TOKEN", "alice-token", 1);
+  ::setenv("LDEM_TOKEN", "alice-token-5b7e31c0", 1);
   const Captured from_env = ldemctl("get -o json " + job_id);
   ::unsetenv("LDEM_TOKEN");
   ASSERT_EQ(from_env.exit_code, 0) << from_env.err;
@@ -55,7 +57,7 @@ TEST_F(SecureConnection, TheTokenComesFromTheFlagTheEnvironmentOrTheConfigFile) 
   EXPECT_EQ(ldemctl("get " + job_id).exit_code, 0);
 
   // Another owner's job does not exist for bob; a wrong token is refused.
-  EXPECT_EQ(ldemctl("--token bob-token get " + job_id).exit_code, 7);
+  EXPECT_EQ(ldemctl("--token bob-token-0d94aa17 get " + job_id).exit_code, 7);
   EXPECT_EQ(ldemctl("--token wrong get " + job_id).exit_code, 1);
 }
 

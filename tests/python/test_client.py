@@ -347,10 +347,11 @@ class SecureTest(DaemonTestCase):
         cls.cert, key = self_signed_certificate(cls.dir)
         tokens = os.path.join(cls.dir, "tokens")
         with open(tokens, "w", encoding="utf-8") as f:
-            f.write("# token owner\nalice-token alice\nbob-token bob\n")
+            f.write("# token owner\nalice-token-5b7e31c0 alice\nbob-token-0d94aa17 bob\n")
+        os.chmod(tokens, 0o600)
         cls.alice = os.path.join(cls.dir, "alice.token")
         with open(cls.alice, "w", encoding="utf-8") as f:
-            f.write("alice-token\n")
+            f.write("alice-token-5b7e31c0\n")
         os.chmod(cls.alice, 0o600)
         cls.daemon = Daemon("--tls-cert", cls.cert, "--tls-key", key, "--tokens-file", tokens)
 
@@ -361,11 +362,11 @@ class SecureTest(DaemonTestCase):
         self.assertEqual(job.owner, "alice")
         res = alice.fetch(job.id, self.out() + "/")
         self.assertEqual(sha256_of(res.path), job.result.sha256)
-        by_name = self.client(ca_cert=self.cert, token="alice-token", tls_server_name="localhost")
+        by_name = self.client(ca_cert=self.cert, token="alice-token-5b7e31c0", tls_server_name="localhost")
         self.assertIn(job.id, [j.id for j in by_name.list()])
         # Another owner's job does not exist for bob; a wrong or no token is refused.
         with self.assertRaises(ldem.NotFound):
-            self.client(ca_cert=self.cert, token="bob-token").get(job.id)
+            self.client(ca_cert=self.cert, token="bob-token-0d94aa17").get(job.id)
         for token in ("wrong", None):
             with self.subTest(token=token), self.assertRaises(ldem.Unauthenticated):
                 self.client(ca_cert=self.cert, token=token).get(job.id)
@@ -375,14 +376,14 @@ class SecureTest(DaemonTestCase):
         os.makedirs(os.path.join(home, ".config", "ldem"), exist_ok=True)
         shutil.copy(self.cert, os.path.join(home, "ca.pem"))
         with open(os.path.join(home, ".config", "ldem", "config"), "w", encoding="utf-8") as f:
-            f.write(f"server = {self.daemon.address}\nca_cert = ~/ca.pem\ntoken = bob-token\n")
+            f.write(f"server = {self.daemon.address}\nca_cert = ~/ca.pem\ntoken = bob-token-0d94aa17\n")
         self.addCleanup(os.remove, os.path.join(home, ".config", "ldem", "config"))
         from_file = ldem.Client(env=self.env)
         self.addCleanup(from_file.close)
         self.assertTrue(from_file.settings.tls)
         self.assertEqual(from_file.settings.server_from.rsplit(":", 1)[1], "1")
         # LDEM_TOKEN comes before the file's token.
-        from_env = ldem.Client(env=dict(self.env, LDEM_TOKEN="alice-token"))
+        from_env = ldem.Client(env=dict(self.env, LDEM_TOKEN="alice-token-5b7e31c0"))
         self.addCleanup(from_env.close)
         self.assertEqual(from_env.settings.token_from, "LDEM_TOKEN")
         job = from_env.submit(SMALL)
@@ -392,7 +393,7 @@ class SecureTest(DaemonTestCase):
 
     def test_plaintext_client_cannot_talk_to_a_tls_server(self):
         with self.assertRaises(ldem.Unavailable):
-            self.client(token="alice-token", timeout=3, retries=0).list().__next__()
+            self.client(token="alice-token-5b7e31c0", timeout=3, retries=0).list().__next__()
 
     def test_missing_ca_certificate_is_not_found(self):
         missing = os.path.join(self.dir, "none.pem")

@@ -17,6 +17,7 @@ class Auth : public ::testing::Test {
     std::ofstream(tokens_) << "# token owner\n"
                            << kAlice << " alice\n"
                            << kBob << " bob  # second\n";
+    fs::permissions(tokens_, fs::perms::owner_read | fs::perms::owner_write);
   }
   TempDir dir_;
   fs::path tokens_;
@@ -117,6 +118,7 @@ TEST_F(Auth, WithoutTlsOrTokensTheDaemonListensOnLoopbackOnlyAndSaysSo) {
 TEST_F(Auth, ABadTokensFileStopsTheDaemonWithTheLine) {
   const fs::path bad = dir_.path() / "bad-tokens";
   std::ofstream(bad) << "just-one-word\n";
+  fs::permissions(bad, fs::perms::owner_read | fs::perms::owner_write);
   const fs::path data = dir_.path() / "data";
   const int code = shell(std::string(LDEMD_PATH) + " --data-dir " + data.string() +
                          " --listen 127.0.0.1:0 --tokens-file " + bad.string() + " 2> " +

@@ -45,16 +45,30 @@ class Store : public ::testing::Test {
   std::unique_ptr<JobStore> store_;
 };
 
-TEST_F(Store, TheNextJobIsTheHighestPriorityThenTheOldest) {
+// The job ids of each owner's next queued job, oldest head first.
+std::vector<std::string> head_ids(JobStore& store) {
+  const auto heads = store.queue_heads();
+  EXPECT_TRUE(heads.ok()) << heads.status().to_string();
+  std::vector<std::string> ids;
+  if (!heads.ok()) return ids;
+  for (const v1::Job& job : heads.value()) ids.push_back(job.job_id());
+  return ids;
+}
+
+TEST_F(Store, EachOwnersNextJobIsTheirHighestPriorityThenTheirOldest) {
   add("a", 0);
   add("b", 5);
   add("c", 5);
   add("d", -1);
-  EXPECT_EQ(store_->next_queued().value()->job_id(), "b");
+  add("e", 0, "other");
+  add("f", 9, "other");
+  EXPECT_EQ(head_ids(*store_), (std::vector<std::string>{"b", "f"}));
   v1::Job b = *store_->get("b").value();
   b.set_state(v1::Job::RUNNING);
   ASSERT_TRUE(store_->commit("b", &b, {}).ok());
-  EXPECT_EQ(store_->next_queued().value()->job_id(), "c");
+  EXPECT_EQ(head_ids(*store_), (std::vector<std::string>{"c", "f"}));
+  ASSERT_TRUE(store_->remove("e").ok());
+  ASSERT_TRUE(store_->remove("f").ok());
   EXPECT_EQ(store_->count_queued("").value(), 3u);
   EXPECT_EQ(store_->count_by_state().value()[v1::Job::RUNNING], 1u);
 }
@@ -117,7 +131,7 @@ TEST_F(Store, APageDamagedWhileServingIsAnErrorNotAnEmptyAnswer) {
   ASSERT_FALSE(listed.ok()) << "read " << listed.value().jobs.size() << " jobs of a damaged table";
   EXPECT_EQ(listed.status().code(), StatusCode::kDataLoss) << listed.status().to_string();
   EXPECT_FALSE(store_->get("c").ok());
-  EXPECT_FALSE(store_->next_queued().ok());
+  EXPECT_FALSE(store_->queue_heads().ok());
 }
 
 // "w<i>", built by appending (GCC 12 warns falsely on "w" + std::to_string(i)).

@@ -126,6 +126,10 @@ int run_daemon(const v1::DaemonConfig& config) {
   int port = 0;
   builder.AddListeningPort(address, credentials, &port);
   builder.SetMaxReceiveMessageSize(int(config.limits().max_request_bytes()));
+  // Clients ping every 20 s on open calls to notice a dead daemon (ldemctl
+  // watch); accept that rate instead of gRPC's default of one per 5 minutes.
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 10000);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
   builder.RegisterService(&service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (!server || port == 0) {
@@ -144,6 +148,8 @@ int run_daemon(const v1::DaemonConfig& config) {
       return 1;
     }
   }
+  // Health by service name too, as load balancers and grpc-health-probe ask.
+  server->GetHealthCheckService()->SetServingStatus(v1::JobService::service_full_name(), true);
   scheduler.start();
   spdlog::info("ldemd {} listening on {} ({}), data in {}, {} job(s) at once", LDEM_VERSION, bound,
                config.tls().cert_file().empty() ? "plaintext" : "TLS", data_dir.string(),

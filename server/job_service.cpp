@@ -463,7 +463,9 @@ grpc::ServerUnaryReactor* JobServiceImpl::ValidateScenario(
                   std::chrono::duration_cast<AdmissionPool::Clock::duration>(
                       std::chrono::duration<double>(limits.validation_timeout_seconds()));
   const auto client_left = [context] { return context->IsCancelled(); };
-  auto task = [this, context, request, response, reactor, client_left](std::stop_token stop) {
+  const auto queued_at = AdmissionPool::Clock::now();
+  auto task = [this, context, request, response, reactor, client_left,
+               queued_at](std::stop_token stop) {
     reactor->Finish(guarded(*context, [&] {
       Result<Model> model = validate(request->scenario());
       if (model.ok() && !stop.stop_requested()) {
@@ -475,9 +477,12 @@ grpc::ServerUnaryReactor* JobServiceImpl::ValidateScenario(
         }
       }
       if (stop.stop_requested()) {
-        if (client_left()) {
-          return grpc::Status(grpc::StatusCode::CANCELLED, "the client cancelled the call");
-        }
+        const bool left = client_left();
+        spdlog::info("ValidateScenario of \"{}\" stopped after {:.2f} s: {}",
+                     request->scenario().name(),
+                     std::chrono::duration<double>(AdmissionPool::Clock::now() - queued_at).count(),
+                     left ? "the call was cancelled" : "over limits.validation_timeout_seconds");
+        if (left) return grpc::Status(grpc::StatusCode::CANCELLED, "the call was cancelled");
         return error_status(*context, grpc::StatusCode::DEADLINE_EXCEEDED,
                             "validation took longer than this server's limit of " +
                                 std::to_string(config_.limits().validation_timeout_seconds()) +

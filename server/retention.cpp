@@ -33,4 +33,17 @@ std::vector<Expiry> results_to_expire(const std::vector<v1::Job>& succeeded,
   return out;
 }
 
+std::vector<std::string> records_to_delete(const std::vector<v1::Job>& ended,
+                                           const v1::RetentionPolicy& policy,
+                                           const google::protobuf::Timestamp& now) {
+  std::vector<std::string> out;
+  if (!(policy.job_record_max_age_days() > 0)) return out;
+  for (const v1::Job& job : ended) {
+    if (seconds_between(job.end_time(), now) / 86400 > policy.job_record_max_age_days()) {
+      out.push_back(job.job_id());
+    }
+  }
+  return out;
+}
+
 }  // namespace ldem::server

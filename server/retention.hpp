@@ -26,4 +26,11 @@ std::vector<Expiry> results_to_expire(const std::vector<v1::Job>& succeeded,
                                       const v1::RetentionPolicy& policy,
                                       const google::protobuf::Timestamp& now);
 
+/// Of the ended jobs `ended`, those whose whole record (events, scenario,
+/// result) the policy deletes at `now`: ended more than
+/// job_record_max_age_days ago. None when that is not positive.
+std::vector<std::string> records_to_delete(const std::vector<v1::Job>& ended,
+                                           const v1::RetentionPolicy& policy,
+                                           const google::protobuf::Timestamp& now);
+
 }  // namespace ldem::server

@@ -31,13 +31,19 @@ void remove_quietly(const fs::path& path) {
   fs::remove(path, ignored);
 }
 
+// The `.partial` a killed result writer left.
+void remove_partial_result(const JobPaths& paths, const std::string& job_id) {
+  fs::path partial = paths.result(job_id);
+  partial += ".partial";
+  remove_quietly(partial);
+}
+
 // The result file, its XDMF sidecar and a `.partial` a killed writer left.
 void remove_result(const JobPaths& paths, const std::string& job_id) {
-  fs::path result = paths.result(job_id);
+  const fs::path result = paths.result(job_id);
   remove_quietly(result);
   remove_quietly(fs::path(result).replace_extension(".xmf"));
-  result += ".partial";
-  remove_quietly(result);
+  remove_partial_result(paths, job_id);
 }
 
 // The checkpoint, the `.partial` a killed writer may have left beside it and
@@ -310,6 +316,9 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
     return;
   }
   const v1::Job& job = finished->job;
+  // A worker that crashed leaves its half-written result at once, not at the
+  // next restart (the next attempt writes a new one from its checkpoint).
+  if (job.state() != v1::Job::SUCCEEDED) remove_partial_result(paths_, job_id);
   if (finished->actions.remove_checkpoint) {
     remove_checkpoint(paths_, job_id);
     // A worker that died or was stopped leaves its half-written result.
@@ -402,6 +411,19 @@ void Scheduler::refresh_metrics() {
 
 void Scheduler::apply_retention() {
   const auto& policy = config_.retention();
+  for (const v1::Job::State state : {v1::Job::SUCCEEDED, v1::Job::FAILED, v1::Job::CANCELLED}) {
+    auto ended = store_.in_state(state);
+    if (!ended.ok()) {
+      spdlog::error("retention: {}", ended.status().to_string());
+      return;
+    }
+    for (const std::string& id : records_to_delete(ended.value(), policy, now_timestamp())) {
+      if (Status removed = remove(id); removed.ok()) {
+        spdlog::info("job {}: record deleted by the retention policy (ended more than {} days ago)",
+                     id, policy.job_record_max_age_days());
+      }
+    }
+  }
   if (policy.max_age_days() <= 0 && policy.max_total_bytes() == 0) return;
   auto succeeded = store_.in_state(v1::Job::SUCCEEDED);
   if (!succeeded.ok()) {

@@ -14,6 +14,9 @@ namespace {
 // Result chunks are up to the daemon's fetch_chunk_bytes (1 MiB by default);
 // leave room for larger settings.
 constexpr int kMaxReceiveBytes = 64 << 20;
+// Keepalive on open calls: a ping after 20 s without data, answered within 10 s.
+constexpr int kKeepaliveMs = 20000;
+constexpr int kKeepaliveTimeoutMs = 10000;
 
 std::chrono::system_clock::time_point deadline_after(std::chrono::milliseconds timeout) {
   return std::chrono::system_clock::now() + timeout;
@@ -108,6 +111,12 @@ Connection::Connection(ConnectionSettings settings,
   args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 250);
   args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 250);
   args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 5000);
+  // A watch of a queued job may be silent for hours: keepalive pings tell a
+  // silent stream from a dead daemon or a cut network (the call then fails
+  // UNAVAILABLE and the follower reconnects), within kKeepalive + timeout.
+  args.SetInt(GRPC_ARG_KEEPALIVE_TIME_MS, kKeepaliveMs);
+  args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, kKeepaliveTimeoutMs);
+  args.SetInt(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 0);
   if (!settings_.tls_server_name.empty()) args.SetSslTargetNameOverride(settings_.tls_server_name);
   channel_ = grpc::CreateCustomChannel(settings_.server, credentials, args);
   stub_ = v1::JobService::NewStub(channel_);

@@ -59,7 +59,31 @@ std::string error_reason() {
   std::string message;
   (void)H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_error, &message);
   (void)H5Eclear2(H5E_DEFAULT);
-  return message.empty() ? std::string("unknown HDF5 error") : message;
+  return message.empty() ? std::string("unknown HDF5 error") : readable_error(message);
+}
+
+std::string readable_error(const std::string& description) {
+  // The driver's description of a failed system call: "file write failed:
+  // time = ..., filename = ..., file descriptor = 5, errno = 28, error message
+  // = 'No space left on device', buf = 0x55d0..., total write size = ...".
+  // Keep what a user can act on: what failed, the system's reason and the file.
+  const auto quoted = [&](const std::string& key) -> std::string {
+    const std::size_t at = description.find(key);
+    if (at == std::string::npos) return {};
+    const std::size_t begin = at + key.size();
+    const std::size_t end = description.find('\'', begin);
+    return end == std::string::npos ? std::string() : description.substr(begin, end - begin);
+  };
+  const std::string system = quoted("error message = '");
+  std::string text = description;
+  if (!system.empty()) {
+    text = description.substr(0, description.find(':')) + ": " + system;
+    const std::string file = quoted("filename = '");
+    if (!file.empty()) text += " (" + file + ")";
+  }
+  // One line, whatever the description held.
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  return text;
 }
 
 Status write_error(const std::string& what) {

@@ -24,6 +24,10 @@ namespace ldem::hdf5 {
 /// names the file and the OS error where there is one); clears the stack.
 /// H5E calls do not clear the stack, so this must run before any other H5 call.
 std::string error_reason();
+/// An HDF5 error description made one readable line: for a failed system
+/// call, what failed, the system's message and the file, without the
+/// driver's timestamps, descriptors and buffer addresses.
+std::string readable_error(const std::string& description);
 /// kUnavailable: `what` and error_reason() (for writes).
 Status write_error(const std::string& what);
 /// kDataLoss: `what` and error_reason() (for reads).

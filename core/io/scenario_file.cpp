@@ -8,6 +8,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cstring>
@@ -179,12 +180,23 @@ Result<v1::Scenario> load_scenario(const std::filesystem::path& path) {
     return Status(StatusCode::kUnavailable,
                   path.string() + ": cannot read: " + std::strerror(errno));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Read with a cap, not to the end: a path may name a device or a pipe
+  // (`/dev/zero`) that never ends.
+  std::string text;
+  std::array<char, 64 * 1024> chunk{};
+  while (in && text.size() <= kMaxScenarioFileBytes) {
+    in.read(chunk.data(), std::streamsize(chunk.size()));
+    text.append(chunk.data(), std::size_t(in.gcount()));
+  }
   if (in.bad()) {
     return Status(StatusCode::kUnavailable, path.string() + ": read error");
   }
-  return parse_scenario(text.str(), format.value(), path.string());
+  if (text.size() > kMaxScenarioFileBytes) {
+    return Status(StatusCode::kInvalidArgument,
+                  path.string() + ": longer than " + std::to_string(kMaxScenarioFileBytes >> 20) +
+                      " MiB; a scenario is a few KiB (is this the right file?)");
+  }
+  return parse_scenario(text, format.value(), path.string());
 }
 
 std::string to_text(const v1::Scenario& scenario) {

@@ -3,6 +3,7 @@
 // (SPEC 5). Parse errors become Status values naming the file, line and column.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -37,8 +38,12 @@ Result<ScenarioFormat> scenario_format_for(const std::filesystem::path& path);
 /// Reads and parses a scenario file, the format from its extension
 /// (scenario_format_for). A file that does not exist gives kNotFound, one that
 /// cannot be read (a directory, no permission, an I/O error) kUnavailable;
-/// both name the path.
+/// both name the path; one longer than kMaxScenarioFileBytes (or a device
+/// that never ends) kInvalidArgument, read no further than that.
 Result<v1::Scenario> load_scenario(const std::filesystem::path& path);
+
+/// The largest scenario file read: the daemon's default request limit.
+inline constexpr std::size_t kMaxScenarioFileBytes = std::size_t{16} << 20;
 
 /// The scenario in canonical protobuf text format (TextFormat::PrintToString):
 /// parse_scenario(to_text(s), TextProto, ...) gives back `s`.

@@ -293,7 +293,7 @@ void apply_constraints(Lattice& lat, const Model& model) {
 
 }  // namespace
 
-Lattice assemble(const Model& model) {
+Lattice assemble(const Model& model, std::stop_token stop) {
   Lattice lat;
   const DomainModel& d = model.domain;
   lat.grid = LatticeGrid(d.nx, d.ny, d.nz);
@@ -324,6 +324,7 @@ Lattice assemble(const Model& model) {
     alpha[m] = mass_damping_alpha(model.materials[m], model.reference_frequency);
   }
   for (std::uint32_t k = 0; k < d.nz; ++k) {
+    if (stop.stop_requested()) return lat;  // incomplete: the caller sees the stop
     for (std::uint32_t j = 0; j < d.ny; ++j) {
       for (std::uint32_t i = 0; i < d.nx; ++i) {
         const std::uint16_t m = model.cell_material[model.cell_index(i, j, k)];

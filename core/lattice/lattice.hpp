@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <stop_token>
 #include <vector>
 
 #include "lattice/aligned.hpp"
@@ -109,7 +110,9 @@ struct Lattice {
 
 /// Assembles the lattice of a validated model: every quantity is a sum of
 /// per-cell shares (SPEC 2.1), so boundaries and interfaces need no special case.
-Lattice assemble(const Model& model);
+/// A stop requested through `stop` ends it between z layers of cells, with the
+/// lattice incomplete (for a caller that no longer wants it).
+Lattice assemble(const Model& model, std::stop_token stop = {});
 
 /// Eq. 1-4: axial stiffness per unit length and modulus of the two bar kinds.
 struct BarStiffnessFactors {

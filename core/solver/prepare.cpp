@@ -140,7 +140,7 @@ TimeStep time_step_for(const Model& model, double limit) {
 Result<Prepared> prepare(const Model& model, std::stop_token stop) {
   const auto cancelled = [] { return Status(StatusCode::kCancelled, "validation cancelled"); };
   Prepared p;
-  p.lattice = assemble(model);
+  p.lattice = assemble(model, stop);
   if (stop.stop_requested()) return cancelled();
   Findings f;
   check_nodes(model, p.lattice, f);

@@ -155,5 +155,93 @@ TEST_F(Auth, TlsWithTokensServesClientsThatTrustTheCertificate) {
             grpc::StatusCode::UNAVAILABLE);
 }
 
+// ldemd's exit code and stderr when started with `args` (expected to refuse).
+std::pair<int, std::string> refused_start(const fs::path& dir, const std::string& args) {
+  const fs::path err = dir / "refused.err";
+  const int code = shell(std::string(LDEMD_PATH) + " --data-dir " + (dir / "refused").string() +
+                         " " + args + " 2> " + err.string());
+  std::ifstream in(err);
+  return {code, std::string((std::istreambuf_iterator<char>(in)), {})};
+}
+
+TEST_F(Auth, ATokensFileOthersCanReadOrWithAShortTokenIsRefusedAtStart) {
+  fs::permissions(tokens_, fs::perms::others_read, fs::perm_options::add);
+  const auto [loose_code, loose] =
+      refused_start(dir_.path(), "--listen 127.0.0.1:0 --tokens-file " + tokens_.string());
+  EXPECT_EQ(loose_code, 1);
+  EXPECT_NE(loose.find("chmod o-rwx " + tokens_.string()), std::string::npos) << loose;
+
+  const fs::path short_tokens = dir_.path() / "short-tokens";
+  std::ofstream(short_tokens) << kAlice << " alice\nsecret bob\n";
+  fs::permissions(short_tokens, fs::perms::owner_read | fs::perms::owner_write);
+  const auto [short_code, short_err] =
+      refused_start(dir_.path(), "--listen 127.0.0.1:0 --tokens-file " + short_tokens.string());
+  EXPECT_EQ(short_code, 1);
+  EXPECT_NE(short_err.find(short_tokens.string() + ":2: the token has 6 characters"),
+            std::string::npos)
+      << short_err;
+  EXPECT_EQ(short_err.find("secret"), std::string::npos) << "the token is in the message";
+}
+
+TEST_F(Auth, AnonymousTlsOrCleartextTokensOffLoopbackAreRefusedUnlessAllowedAndThenWarned) {
+  const fs::path cert = dir_.path() / "cert.pem", key = dir_.path() / "key.pem";
+  ASSERT_EQ(shell("openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
+                  "-keyout " +
+                  key.string() + " -out " + cert.string() + " 2> /dev/null"),
+            0);
+  const std::string tls = "--tls-cert " + cert.string() + " --tls-key " + key.string();
+  const auto [anonymous_code, anonymous] = refused_start(dir_.path(), "--listen 0.0.0.0:0 " + tls);
+  EXPECT_EQ(anonymous_code, 2);
+  EXPECT_NE(anonymous.find("tokens_file: is required to serve TLS on 0.0.0.0:0"), std::string::npos)
+      << anonymous;
+  const auto [cleartext_code, cleartext] =
+      refused_start(dir_.path(), "--listen 0.0.0.0:0 --tokens-file " + tokens_.string());
+  EXPECT_EQ(cleartext_code, 2);
+  EXPECT_NE(cleartext.find("tls: is required to take bearer tokens on 0.0.0.0:0"),
+            std::string::npos)
+      << cleartext;
+  // Said explicitly: it starts, and says what it allowed.
+  Daemon allowed({"--listen", "0.0.0.0:0", "--tokens-file", tokens_.string(),
+                  "--insecure-allow-plaintext-tokens"});
+  EXPECT_NE(allowed.log_text().find("insecure_allow_plaintext_tokens: serving 0.0.0.0:0 without "
+                                    "TLS; bearer tokens cross the network in cleartext"),
+            std::string::npos)
+      << allowed.log_text();
+}
+
+TEST_F(Auth, SighupReloadsTheTokensFileAndABadFileKeepsTheOldTokens) {
+  Daemon daemon({"--tokens-file", tokens_.string()});
+  auto stub = daemon.stub();
+  v1::ListJobsResponse response;
+  const std::string carol = "carol-token-91e0b4d6";
+  EXPECT_EQ(stub->ListJobs(context(carol).get(), v1::ListJobsRequest{}, &response).error_code(),
+            grpc::StatusCode::UNAUTHENTICATED);
+  // Alice's token is replaced by Carol's.
+  std::ofstream(tokens_) << carol << " carol\n" << kBob << " bob\n";
+  const auto reload_and_wait = [&](const std::string& line, std::size_t seen) {
+    ASSERT_EQ(kill(daemon.pid(), SIGHUP), 0);
+    const auto deadline = std::chrono::steady_clock::now() + scaled(10s);
+    while (std::chrono::steady_clock::now() < deadline) {
+      const std::string log = daemon.log_text();
+      std::size_t count = 0;
+      for (auto at = log.find(line); at != std::string::npos; at = log.find(line, at + 1)) ++count;
+      if (count > seen) return;
+      std::this_thread::sleep_for(20ms);
+    }
+    FAIL() << "no \"" << line << "\" in the log:\n" << daemon.log_text();
+  };
+  reload_and_wait("reloaded the tokens file", 0);
+  EXPECT_TRUE(stub->ListJobs(context(carol).get(), v1::ListJobsRequest{}, &response).ok());
+  EXPECT_EQ(stub->ListJobs(context(kAlice).get(), v1::ListJobsRequest{}, &response).error_code(),
+            grpc::StatusCode::UNAUTHENTICATED);
+  // A broken file is logged and changes nothing: nobody is locked out.
+  std::ofstream(tokens_) << "one-word-only\n";
+  reload_and_wait("kept the previous tokens", 0);
+  EXPECT_TRUE(stub->ListJobs(context(carol).get(), v1::ListJobsRequest{}, &response).ok());
+  // The daemon is still the same process, serving.
+  EXPECT_EQ(stub->ListJobs(context(kBob).get(), v1::ListJobsRequest{}, &response).error_code(),
+            grpc::StatusCode::OK);
+}
+
 }  // namespace
 }  // namespace ldem::testing

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 #include <spdlog/details/log_msg.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -96,6 +99,51 @@ TEST(Config, OpenAccessMeansLoopbackOnly) {
   EXPECT_FALSE(is_open_access(config));
   EXPECT_EQ(loopback_address("0.0.0.0:7000"), "127.0.0.1:7000");
   EXPECT_EQ(loopback_address("[::]:7000"), "127.0.0.1:7000");
+}
+
+// The field paths of check_config's violations.
+std::vector<std::string> violated(const v1::DaemonConfig& config) {
+  const Status checked = check_config(config);
+  std::vector<std::string> fields;
+  for (const auto& v : checked.violations()) fields.push_back(v.field);
+  return fields;
+}
+
+TEST(Config, AnonymousTlsAndCleartextTokensAreRefusedOffLoopbackUnlessAllowed) {
+  v1::DaemonConfig tls_only;
+  tls_only.mutable_tls()->set_cert_file("cert.pem");
+  tls_only.mutable_tls()->set_key_file("key.pem");
+  tls_only.set_listen_address("0.0.0.0:50551");
+  apply_defaults(tls_only);
+  EXPECT_EQ(violated(tls_only), std::vector<std::string>{"tokens_file"});
+  tls_only.set_listen_address("127.0.0.1:50551");
+  EXPECT_TRUE(violated(tls_only).empty());
+  tls_only.set_listen_address("10.1.2.3:50551");
+  tls_only.set_insecure_allow_anonymous(true);
+  EXPECT_TRUE(violated(tls_only).empty());
+  EXPECT_EQ(exposure_warnings(tls_only).size(), 1u);
+
+  v1::DaemonConfig tokens_only;
+  tokens_only.set_tokens_file("tokens");
+  tokens_only.set_listen_address("[::]:50551");
+  apply_defaults(tokens_only);
+  EXPECT_EQ(violated(tokens_only), std::vector<std::string>{"tls"});
+  tokens_only.set_listen_address("localhost:50551");
+  EXPECT_TRUE(violated(tokens_only).empty());
+  EXPECT_TRUE(exposure_warnings(tokens_only).empty());
+}
+
+TEST(Config, DefaultLimitsFollowTheMachine) {
+  v1::DaemonConfig config;
+  apply_defaults(config);
+  const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  EXPECT_NEAR(double(config.limits().max_memory_bytes()), memory / 2, 1.0);
+  EXPECT_EQ(config.limits().max_nodes(),
+            std::min<std::uint64_t>(std::uint64_t{1} << 31,
+                                    config.limits().max_memory_bytes() / kAdmissionBytesPerNode));
+  EXPECT_GT(config.limits().max_result_bytes(), 0u);
+  EXPECT_EQ(config.limits().max_stored_bytes_per_owner(), 1u << 30);
+  EXPECT_EQ(config.retention().job_record_max_age_days(), 30);
 }
 
 TEST(JsonLog, MessagesAreEscapedSoThatEachLineIsOneValidJsonObject) {

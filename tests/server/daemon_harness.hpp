@@ -5,6 +5,7 @@
 #pragma once
 
 #include <fcntl.h>
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -14,9 +15,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -175,6 +178,25 @@ class Daemon {
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
 
+  /// Sends `signal` and waits up to `timeout` (scaled) for the daemon to end:
+  /// its exit code as stop() gives it, or none (and the daemon is killed)
+  /// when it was still running.
+  std::optional<int> stop_within(int signal, std::chrono::milliseconds timeout) {
+    if (pid_ <= 0) return std::nullopt;
+    kill(pid_, signal);
+    const auto deadline = std::chrono::steady_clock::now() + scaled(timeout);
+    int status = 0;
+    while (waitpid(pid_, &status, WNOHANG) != pid_) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        stop(SIGKILL);
+        return std::nullopt;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
   std::shared_ptr<grpc::Channel> channel() {
     if (channels_.empty()) {
       channels_.push_back(grpc::CreateChannel("127.0.0.1:" + std::to_string(port_),
@@ -236,11 +258,12 @@ inline std::optional<v1::Job> get_job(v1::JobService::Stub& stub, const std::str
 
 /// Polls until the job is in `state` (or `timeout` passes); returns the job.
 inline v1::Job wait_for_state(v1::JobService::Stub& stub, const std::string& id,
-                              v1::Job::State state, std::chrono::seconds timeout = 120s) {
+                              v1::Job::State state, std::chrono::seconds timeout = 120s,
+                              const std::string& token = "") {
   const auto deadline = std::chrono::steady_clock::now() + scaled(timeout);
   std::optional<v1::Job> job;
   while (std::chrono::steady_clock::now() < deadline) {
-    job = get_job(stub, id);
+    job = get_job(stub, id, token);
     if (job && job->state() == state) return *job;
     std::this_thread::sleep_for(20ms);
   }
@@ -318,6 +341,39 @@ inline std::string write_file(const fs::path& path, const std::string& data) {
 inline int shell(const std::string& command) {
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// grpc.health.v1.Health/Check for `service` ("" : the server), through a
+/// generic stub: the status, and the reply's bytes (`\x08\x01` is
+/// HealthCheckResponse{status: SERVING}).
+inline std::pair<grpc::Status, std::string> health_check(
+    const std::shared_ptr<grpc::Channel>& channel, const std::string& service = "",
+    std::chrono::milliseconds deadline = std::chrono::seconds(10)) {
+  grpc::GenericStub generic(channel);
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + scaled(deadline));
+  // HealthCheckRequest{service}: field 1, length-delimited.
+  std::string wire;
+  if (!service.empty()) wire = std::string("\x0a", 1) + char(service.size()) + service;
+  grpc::Slice slice(wire);
+  grpc::ByteBuffer request(&slice, 1), reply;
+  std::mutex m;
+  std::condition_variable cv;
+  std::optional<grpc::Status> status;
+  generic.UnaryCall(&ctx, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &reply,
+                    [&](grpc::Status s) {
+                      std::lock_guard lock(m);
+                      status = s;
+                      cv.notify_one();
+                    });
+  std::unique_lock lock(m);
+  cv.wait(lock, [&] { return status.has_value(); });
+  std::string bytes;
+  std::vector<grpc::Slice> slices;
+  if (status->ok() && reply.Dump(&slices).ok()) {
+    for (const auto& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
+  }
+  return {*status, bytes};
 }
 
 /// The ErrorDetail reason in a failed call's trailers.

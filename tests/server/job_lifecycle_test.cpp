@@ -2,11 +2,6 @@
 // The job service end to end against a real ldemd: submit, watch, fetch,
 // idempotent submit, pagination, cancel, delete, validation and the error
 // cases (bad and oversize scenarios, unknown ids).
-#include <grpcpp/generic/generic_stub.h>
-
-#include <condition_variable>
-#include <mutex>
-
 #include "daemon_harness.hpp"
 
 namespace ldem::testing {
@@ -394,33 +389,13 @@ TEST(JobLifecycle, FetchInterruptedHalfWayAndResumedFromItsOffsetGivesTheIdentic
 
 TEST(JobLifecycle, HealthCheckingAnswersServing) {
   Daemon daemon;
-  grpc::GenericStub generic(daemon.channel());
-  // grpc.health.v1.Health/Check with an empty HealthCheckRequest (service ""):
-  // the reply is HealthCheckResponse{status: SERVING}, field 1 = 1 on the wire.
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + 10s);
-  grpc::ByteBuffer request, reply;
-  grpc::Slice empty("");
-  request = grpc::ByteBuffer(&empty, 1);
-  grpc::Status status;
-  std::mutex m;
-  std::condition_variable cv;
-  bool done = false;
-  generic.UnaryCall(&ctx, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &reply,
-                    [&](grpc::Status s) {
-                      std::lock_guard lock(m);
-                      status = s;
-                      done = true;
-                      cv.notify_one();
-                    });
-  std::unique_lock lock(m);
-  cv.wait(lock, [&] { return done; });
-  ASSERT_TRUE(status.ok()) << status.error_message();
-  std::vector<grpc::Slice> slices;
-  ASSERT_TRUE(reply.Dump(&slices).ok());
-  std::string bytes;
-  for (const auto& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
-  EXPECT_EQ(bytes, std::string("\x08\x01", 2));
+  for (const std::string service : {"", "ldem.v1.JobService"}) {
+    const auto [status, reply] = health_check(daemon.channel(), service);
+    ASSERT_TRUE(status.ok()) << "service \"" << service << "\": " << status.error_message();
+    EXPECT_EQ(reply, std::string("\x08\x01", 2)) << "service \"" << service << "\"";
+  }
+  EXPECT_EQ(health_check(daemon.channel(), "ldem.v1.NoSuchService").first.error_code(),
+            grpc::StatusCode::NOT_FOUND);
 }
 
 TEST(JobLifecycle, ServerReflectionListsTheJobServiceAndHealth) {

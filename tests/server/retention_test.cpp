@@ -64,5 +64,18 @@ TEST(Retention, BothLimitsTogether) {
             (std::vector<std::string>{"old:old", "middle:size"}));
 }
 
+// Job records expire like a Kubernetes Job's ttlSecondsAfterFinished: the
+// whole record of every job that ended more than the limit ago, expired
+// result or not; a non-positive limit keeps every record.
+TEST(Retention, RecordsOfJobsEndedLongerAgoThanTheLimitAreDeleted) {
+  v1::RetentionPolicy policy;
+  EXPECT_TRUE(records_to_delete(kJobs, policy, at(10 * kDay)).empty());
+  policy.set_job_record_max_age_days(4.5);  // at day 10: "old", "middle" and "gone"
+  EXPECT_EQ(records_to_delete(kJobs, policy, at(10 * kDay)),
+            (std::vector<std::string>{"old", "middle", "gone"}));
+  policy.set_job_record_max_age_days(-1);
+  EXPECT_TRUE(records_to_delete(kJobs, policy, at(10 * kDay)).empty());
+}
+
 }  // namespace
 }  // namespace ldem::server

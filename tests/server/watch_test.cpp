@@ -3,6 +3,7 @@
 // event in order; a watcher that drops and resumes with from_sequence
 // misses nothing; a watcher that reads nothing holds up no one.
 #include <atomic>
+#include <thread>
 
 #include "daemon_harness.hpp"
 
@@ -129,6 +130,34 @@ TEST(Watch, AWatcherOfAQueuedJobFollowsItThroughToTheEnd) {
   const auto done_first = get_job(*stub, first.job_id());
   ASSERT_TRUE(done_first);
   EXPECT_EQ(done_first->state(), v1::Job::SUCCEEDED);  // it ran first
+}
+
+// Deleting a job ends its watchers with a final event, whatever its state:
+// a running one (stopped by the delete) and a queued one behind it.
+TEST(Watch, DeletingAJobEndsEveryWatcherWithItsOutcome) {
+  Daemon daemon({"--concurrency", "1"});
+  auto stub = daemon.stub();
+  const v1::Job running = submit(*stub, long_scenario(30));
+  const v1::Job queued = submit(*stub, small_scenario());
+  wait_for_state(*stub, running.job_id(), v1::Job::RUNNING);
+  std::vector<std::thread> watchers;
+  Watched of_running, of_queued;
+  watchers.emplace_back([&] { of_running = watch(*stub, running.job_id()); });
+  watchers.emplace_back([&] { of_queued = watch(*stub, queued.job_id()); });
+  wait_for_step(*stub, running.job_id(), 1);
+  for (const v1::Job& job : {queued, running}) {
+    v1::DeleteJobRequest request;
+    request.set_job_id(job.job_id());
+    v1::DeleteJobResponse response;
+    ASSERT_TRUE(stub->DeleteJob(context().get(), request, &response).ok());
+  }
+  for (std::thread& t : watchers) t.join();  // each watch has the harness's deadline
+  for (const Watched* w : {&of_running, &of_queued}) {
+    EXPECT_TRUE(w->status.ok()) << w->status.error_message();
+    ASSERT_FALSE(w->events.empty());
+    ASSERT_TRUE(w->events.back().has_outcome());
+    EXPECT_EQ(w->events.back().outcome().state(), v1::Job::CANCELLED);
+  }
 }
 
 }  // namespace

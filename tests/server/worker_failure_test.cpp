@@ -114,6 +114,9 @@ TEST(WorkerFailure, AResultThatCannotBeWrittenFailsTheJobWithAnIoErrorAndTheDaem
   EXPECT_EQ(failed.failure().reason(), "IO_ERROR");
   EXPECT_NE(failed.failure().message().find("results"), std::string::npos)
       << failed.failure().message();
+  // One readable line: no HDF5 stack dump, no buffer addresses.
+  EXPECT_EQ(failed.failure().message().find('\n'), std::string::npos) << failed.failure().message();
+  EXPECT_EQ(failed.failure().message().find("0x"), std::string::npos) << failed.failure().message();
   fs::remove(results);
   fs::create_directory(results);
   const v1::Job next = submit(*stub, small_scenario());

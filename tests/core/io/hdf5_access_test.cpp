@@ -211,5 +211,19 @@ TEST_F(ResultFile, OnlyVersionOneResultFilesOpen) {
   EXPECT_NE(bare.status().message().find("not an ldem result file"), std::string::npos);
 }
 
+// The sec2 driver's description of a full disk, as HDF5 1.10 writes it (its
+// ctime() timestamp ends in a newline): one line with what failed, the
+// system's reason and the file, and no buffer address.
+TEST(Hdf5Error, AFailedSystemCallReadsAsOneLineWithTheSystemsReason) {
+  const std::string driver =
+      "file write failed: time = Thu Dec 17 22:10:01 2026\n, filename = '/data/results/j.h5', "
+      "file descriptor = 5, errno = 28, error message = 'No space left on device', buf = "
+      "0x55d0c1e2a010, total write size = 1048576, bytes this sub-write = 1048576, bytes "
+      "actually written = 18446744073709551615, offset = 0";
+  EXPECT_EQ(readable_error(driver),
+            "file write failed: No space left on device (/data/results/j.h5)");
+  EXPECT_EQ(readable_error("unable to open file\nsecond line"), "unable to open file second line");
+}
+
 }  // namespace
 }  // namespace ldem::hdf5

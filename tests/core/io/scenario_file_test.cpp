@@ -226,5 +226,17 @@ TEST(ScenarioFile, ErrorsInAFileNameTheFile) {
   EXPECT_TRUE(s.status().message().starts_with(p.string() + ":2:")) << s.status().message();
 }
 
+// A link to a device that never ends is read no further than the cap.
+TEST(ScenarioFile, AnEndlessFileIsRefusedAfterTheCap) {
+  TempDir dir;
+  const fs::path p = dir.path() / "zero.textproto";
+  fs::create_symlink("/dev/zero", p);
+  const Result<v1::Scenario> s = load_scenario(p);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_TRUE(contains(s.status().message(), p.string() + ": longer than 16 MiB"))
+      << s.status().message();
+}
+
 }  // namespace
 }  // namespace ldem

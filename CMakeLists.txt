@@ -37,6 +37,12 @@ if(LDEM_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
                       -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
+elseif(LDEM_SANITIZE STREQUAL "fuzzer")
+  # clang only (the `fuzz` preset): coverage for libFuzzer in every library,
+  # with ASan + UBSan; the fuzz targets link the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 elseif(LDEM_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
@@ -55,4 +61,7 @@ add_subdirectory(bench)
 
 if(LDEM_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(LDEM_SANITIZE STREQUAL "fuzzer")
+  add_subdirectory(tests/fuzz)
 endif()

@@ -19,6 +19,8 @@ packages=(
   libcli11-dev
   libomp-dev
   libbenchmark-dev
+  # the fuzz targets (scripts/run-fuzz.sh): clang's libFuzzer
+  clang libfuzzer-14-dev
   # XDMF readers for the sidecar test (replaces python3-vtk9, which has none)
   python3-paraview
   python3-h5py python3-numpy python3-matplotlib python3-grpcio python3-protobuf

@@ -2,7 +2,8 @@
 # Every test: the release build's unit, validation, client and server tests
 # (the paper-sized runs need an optimised build), then the core's unit tests
 # again under AddressSanitizer + UndefinedBehaviorSanitizer, then the daemon's
-# tests under ThreadSanitizer (only those: they are the multi-threaded code).
+# tests under ThreadSanitizer (only those: they are the multi-threaded code);
+# between the two, the fuzz targets for 45 s each (scripts/run-fuzz.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -16,6 +17,7 @@ for t in $(cd tests && find core -name '*_test.cpp' | sort); do
 done
 cmake --build --preset asan -j "$(nproc)" --target "${unit_tests[@]}"
 ASAN_OPTIONS=detect_leaks=1 ctest --preset asan -j 2
+scripts/run-fuzz.sh 45
 cmake --preset tsan >/dev/null
 server_tests=(ldemd)
 for t in tests/server/*_test.cpp; do server_tests+=("server_$(basename "$t" .cpp)"); done

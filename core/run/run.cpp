@@ -76,7 +76,8 @@ Result<RunOutcome> run(const RunRequest& request, Prepared prepared, RunObserver
   auto save_checkpoint = [&]() -> Status {
     if (checkpointed_step == sim.step_index()) return {};
     const auto begin = Clock::now();
-    Result<std::uint64_t> bytes = checkpointer.save(sim, recorders, writer.get());
+    const Recorder* const saved[] = {&energy, &probes, &snapshots};
+    Result<std::uint64_t> bytes = checkpointer.save(sim, saved, writer.get());
     if (!bytes.ok()) return bytes.status();
     logger->info("run {}: checkpoint at step {}: {:.1f} MB in {:.3f} s", model.name,
                  sim.step_index(), double(bytes.value()) / 1e6,

@@ -9,6 +9,13 @@ with the Python gRPC client (python3-grpcio):
                       submit-to-end time of one job with 0 and with 50 watchers
                       streaming every event
   fetch               MB/s of FetchResult of one result file
+  admission           a ValidateScenario of a cells^3 scenario (200^3: 16 million
+                      nodes): the daemon's RSS before, at its peak and after;
+                      ListJobs latency while it runs; how soon a cancelled one
+                      lets the next validation through
+  parallel_submit     SubmitJob latency p50/p99 and submits/s from 16 client
+                      threads (jobs queued behind a paused slot: no solver load)
+  rss_jobs            the daemon's RSS after N small jobs ran to the end
 
 Sample runs:
   bench/daemon_bench.py build/release/server/ldemd
@@ -137,12 +144,98 @@ def bench_fetch(stub, repetitions):
     return {"figure": "fetch", "bytes": size, "mb_per_second_median": statistics.median(rates)}
 
 
+def rss_bytes(pid):
+    with open("/proc/%d/status" % pid) as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) * 1024
+    return 0
+
+
+def bench_admission(proc, stub, cells):
+    s = small_scenario(0.05)
+    s.domain.cells_x = s.domain.cells_y = s.domain.cells_z = cells
+    s.outputs.ClearField("snapshot_times")
+    before = rss_bytes(proc.pid)
+    peak, latencies = before, []
+    call = stub.ValidateScenario.future(pb.ValidateScenarioRequest(scenario=s), timeout=600)
+    start = time.perf_counter()
+    while not call.done():
+        t = time.perf_counter()
+        stub.ListJobs(pb.ListJobsRequest(), timeout=30)
+        latencies.append(time.perf_counter() - t)
+        peak = max(peak, rss_bytes(proc.pid))
+        time.sleep(0.05)
+    whole = time.perf_counter() - start
+    time.sleep(0.5)
+    after = rss_bytes(proc.pid)
+    # The same again, cancelled after 1 s: how long until a small validation passes.
+    call = stub.ValidateScenario.future(pb.ValidateScenarioRequest(scenario=s), timeout=600)
+    time.sleep(1.0)
+    call.cancel()
+    t = time.perf_counter()
+    stub.ValidateScenario(pb.ValidateScenarioRequest(scenario=small_scenario(0.05)), timeout=600)
+    after_cancel = time.perf_counter() - t
+    latencies.sort()
+    return {"figure": "admission", "cells": cells, "nodes": call_nodes(cells),
+            "validate_seconds": whole, "rss_before_mb": before / 2**20,
+            "rss_peak_mb": peak / 2**20, "rss_after_mb": after / 2**20,
+            "list_jobs_during_p50_ms": 1e3 * statistics.median(latencies),
+            "list_jobs_during_max_ms": 1e3 * latencies[-1], "list_jobs_calls": len(latencies),
+            "next_validation_after_cancel_seconds": after_cancel}
+
+
+def call_nodes(cells):
+    return (cells + 1) ** 3 + cells ** 3
+
+
+def bench_parallel_submit(stub, clients, per_client):
+    latencies, lock = [], threading.Lock()
+
+    def client():
+        mine = []
+        for _ in range(per_client):
+            t = time.perf_counter()
+            stub.SubmitJob(pb.SubmitJobRequest(scenario=small_scenario(0.05)), timeout=60)
+            mine.append(time.perf_counter() - t)
+        with lock:
+            latencies.extend(mine)
+
+    threads = [threading.Thread(target=client) for _ in range(clients)]
+    start = time.perf_counter()
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    wall = time.perf_counter() - start
+    latencies.sort()
+    return {"figure": "parallel_submit", "clients": clients, "submits": len(latencies),
+            "p50_ms": 1e3 * statistics.median(latencies),
+            "p99_ms": 1e3 * latencies[int(0.99 * (len(latencies) - 1))],
+            "submits_per_second": len(latencies) / wall}
+
+
+def bench_rss_jobs(proc, stub, jobs):
+    before = rss_bytes(proc.pid)
+    tiny = small_scenario(0.01)
+    tiny.outputs.ClearField("snapshot_times")
+    ids = [stub.SubmitJob(pb.SubmitJobRequest(scenario=tiny)).job_id
+           for _ in range(jobs)]
+    wait_done(stub, ids[-1])
+    for job_id in ids:
+        wait_done(stub, job_id)
+    return {"figure": "rss_jobs", "jobs": jobs, "rss_before_mb": before / 2**20,
+            "rss_after_mb": rss_bytes(proc.pid) / 2**20}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("ldemd", help="path of the ldemd binary")
     parser.add_argument("--quick", action="store_true", help="tiny sizes, for a smoke run")
     parser.add_argument("--figures", default="submit,watchers,fetch",
-                        help="which figures, comma-separated (default: all)")
+                        help="which figures, comma-separated (default: submit,watchers,fetch; "
+                        "also admission, parallel_submit, rss_jobs)")
+    parser.add_argument("--cells", type=int, default=200, help="admission: cells per axis")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         load_stubs(tmp)
@@ -162,6 +255,18 @@ def main():
                                                     1 if args.quick else 3)), flush=True)
             if "fetch" in figures:
                 print(json.dumps(bench_fetch(stub, 1 if args.quick else 5)), flush=True)
+            if "admission" in figures:
+                print(json.dumps(bench_admission(proc, stub, 40 if args.quick else args.cells)),
+                      flush=True)
+            if "rss_jobs" in figures:
+                print(json.dumps(bench_rss_jobs(proc, stub, 20 if args.quick else 1000)),
+                      flush=True)
+            if "parallel_submit" in figures:
+                # Queued behind one slot held by a long job: the figure is the
+                # daemon's admission and store, not the solver.
+                stub.SubmitJob(pb.SubmitJobRequest(scenario=small_scenario(600)))
+                print(json.dumps(bench_parallel_submit(stub, 16, 2 if args.quick else 25)),
+                      flush=True)
         finally:
             proc.terminate()
             proc.wait()

@@ -82,6 +82,8 @@ void apply_defaults(v1::DaemonConfig& c) {
   if (c.data_dir().empty()) c.set_data_dir("./ldemd-data");
   if (c.concurrency() == 0) c.set_concurrency(1);
   if (c.max_attempts() == 0) c.set_max_attempts(3);
+  if (c.max_worker_crashes() == 0) c.set_max_worker_crashes(3);
+  if (c.worker_crash_backoff_seconds() == 0) c.set_worker_crash_backoff_seconds(10);
   auto* limits = c.mutable_limits();
   if (limits->max_queued_per_owner() == 0) limits->set_max_queued_per_owner(1000);
   if (limits->max_request_bytes() == 0) limits->set_max_request_bytes(16u << 20);
@@ -138,7 +140,8 @@ Status check_config(const v1::DaemonConfig& c) {
       {"retention.max_age_days", c.retention().max_age_days()},
       {"retention.sweep_interval_seconds", c.retention().sweep_interval_seconds()},
       {"retention.job_record_max_age_days", c.retention().job_record_max_age_days()},
-      {"limits.validation_timeout_seconds", c.limits().validation_timeout_seconds()}};
+      {"limits.validation_timeout_seconds", c.limits().validation_timeout_seconds()},
+      {"worker_crash_backoff_seconds", c.worker_crash_backoff_seconds()}};
   for (const auto& [field, value] : durations) {
     if (!std::isfinite(value)) add(field, "must be a finite number, got " + std::to_string(value));
   }
@@ -148,6 +151,10 @@ Status check_config(const v1::DaemonConfig& c) {
   }
   if (c.metrics_port() > 65535) {
     add("metrics_port", "must be a port number, got " + std::to_string(c.metrics_port()));
+  }
+  if (c.worker_crash_backoff_seconds() < 0) {
+    add("worker_crash_backoff_seconds",
+        "must be >= 0, got " + std::to_string(c.worker_crash_backoff_seconds()));
   }
   if (c.limits().validation_timeout_seconds() < 0) {
     add("limits.validation_timeout_seconds",

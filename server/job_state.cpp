@@ -3,6 +3,9 @@
 
 #include <signal.h>
 
+#include <cmath>
+#include <cstdio>
+
 #include "proto_convert.hpp"
 
 namespace ldem::server::job_state {
@@ -62,6 +65,37 @@ std::string crash_message(const WorkerEnd& end) {
   return message;
 }
 
+// "; resumes from the checkpoint at step N", or nothing without one.
+std::string resume_note(const v1::Job& job) {
+  return job.checkpoint_step() > 0
+             ? "; resumes from the checkpoint at step " + std::to_string(job.checkpoint_step())
+             : "";
+}
+
+// A running job the daemon stopped under (`why`): back to QUEUED, counting
+// the stop only when the attempt wrote no new checkpoint, FAILED after
+// `max_attempts` such stops in a row.
+void interrupted(Transition& t, std::uint32_t max_attempts, const std::string& why,
+                 const Timestamp& now) {
+  const v1::Job& job = t.job;
+  const bool progressed = job.checkpoint_step() > job.attempt_start_step();
+  const std::uint32_t stalled = progressed ? 0 : job.interruptions_without_progress() + 1;
+  t.job.set_interruptions_without_progress(stalled);
+  if (stalled >= max_attempts) {
+    fail(t,
+         make_failure("TOO_MANY_ATTEMPTS",
+                      why + ": the daemon stopped " + std::to_string(stalled) +
+                          " times in a row while the job ran without writing a new checkpoint; "
+                          "max_attempts is " +
+                          std::to_string(max_attempts)),
+         now);
+    return;
+  }
+  t.job.set_state(v1::Job::QUEUED);
+  t.events.push_back(
+      state_change(v1::Job::QUEUED, job.attempt(), "re-queued: " + why + resume_note(t.job)));
+}
+
 }  // namespace
 
 bool is_terminal(v1::Job::State state) {
@@ -77,6 +111,7 @@ Result<Transition> start(const v1::Job& job, bool resume, const Timestamp& now) 
   }
   Transition t = from(job, now);
   t.job.set_attempt(job.attempt() + 1);
+  t.job.set_attempt_start_step(resume ? job.checkpoint_step() : 0);
   t.job.set_state(v1::Job::RUNNING);
   *t.job.mutable_start_time() = now;
   std::string message = "attempt " + std::to_string(t.job.attempt());
@@ -108,10 +143,23 @@ Transition worker_ended(const v1::Job& job, const WorkerEnd& end_of_worker, cons
   if (job.state() != v1::Job::RUNNING) return Transition{job, {}, {}};  // deleted or settled
   Transition t = from(job, now);
   const auto& outcome = end_of_worker.outcome;
+  const std::uint32_t crashes = job.worker_crashes() + 1;
   if (end_of_worker.daemon_stopping && !job.cancel_requested()) {
+    interrupted(t, end_of_worker.policy.max_attempts, "the daemon is shutting down", now);
+  } else if (!outcome && !job.cancel_requested() &&
+             crashes < end_of_worker.policy.max_worker_crashes) {
+    const double backoff =
+        end_of_worker.policy.crash_backoff_seconds * std::pow(2.0, double(crashes - 1));
+    t.job.set_worker_crashes(crashes);
     t.job.set_state(v1::Job::QUEUED);
-    t.events.push_back(
-        state_change(v1::Job::QUEUED, job.attempt(), "re-queued: the daemon is shutting down"));
+    t.actions.backoff_seconds = backoff;
+    char wait[32];
+    std::snprintf(wait, sizeof wait, "%g", backoff);
+    t.events.push_back(state_change(
+        v1::Job::QUEUED, job.attempt(),
+        "re-queued after worker crash " + std::to_string(crashes) + " of " +
+            std::to_string(end_of_worker.policy.max_worker_crashes) + " (max_worker_crashes): " +
+            crash_message(end_of_worker) + "; starts again in " + wait + " s" + resume_note(job)));
   } else if (outcome && outcome->state() == v1::Job::SUCCEEDED && end_of_worker.result) {
     *t.job.mutable_result() = *end_of_worker.result;
     end(t, v1::Job::SUCCEEDED, "finished", now);
@@ -122,7 +170,13 @@ Transition worker_ended(const v1::Job& job, const WorkerEnd& end_of_worker, cons
   } else if (outcome || job.cancel_requested()) {
     end(t, v1::Job::CANCELLED, "cancelled", now);
   } else {
-    fail(t, make_failure("WORKER_CRASHED", crash_message(end_of_worker)), now);
+    t.job.set_worker_crashes(crashes);
+    fail(t,
+         make_failure("WORKER_CRASHED",
+                      crash_message(end_of_worker) + " (crash " + std::to_string(crashes) +
+                          " of max_worker_crashes " +
+                          std::to_string(end_of_worker.policy.max_worker_crashes) + ")"),
+         now);
   }
   return t;
 }
@@ -143,24 +197,11 @@ Result<Transition> cancel(const v1::Job& job, const Timestamp& now) {
   return t;
 }
 
-Transition recover(const v1::Job& job, int max_attempts, const Timestamp& now) {
+Transition recover(const v1::Job& job, std::uint32_t max_attempts, const Timestamp& now) {
   Transition t = from(job, now);
   t.job.set_cancel_requested(false);
-  if (job.attempt() >= max_attempts) {
-    fail(t,
-         make_failure("TOO_MANY_ATTEMPTS",
-                      "the daemon stopped while the job ran, " + std::to_string(job.attempt()) +
-                          " times; max_attempts is " + std::to_string(max_attempts)),
-         now);
-  } else {
-    t.job.set_state(v1::Job::QUEUED);
-    t.events.push_back(state_change(
-        v1::Job::QUEUED, job.attempt(),
-        "re-queued: the daemon stopped during attempt " + std::to_string(job.attempt()) +
-            (job.checkpoint_step() > 0
-                 ? "; resumes from the checkpoint at step " + std::to_string(job.checkpoint_step())
-                 : "")));
-  }
+  interrupted(t, max_attempts, "the daemon stopped during attempt " + std::to_string(job.attempt()),
+              now);
   return t;
 }
 

@@ -8,6 +8,7 @@
 //
 //   QUEUED --start--> RUNNING --worker exit--> SUCCEEDED | FAILED | CANCELLED
 //     |                 |  \--daemon stopping / restarted--> QUEUED (attempt kept)
+//     |                 |  \--worker crash (< max_worker_crashes)--> QUEUED (backoff)
 //     \--cancel--> CANCELLED   \--cancel--> (cancel_requested; CANCELLED at exit)
 #pragma once
 
@@ -34,6 +35,14 @@ struct Actions {
   bool spawn_worker = false;       // run the job's worker (after start)
   bool signal_worker = false;      // SIGTERM the job's running worker (after cancel)
   bool remove_checkpoint = false;  // the job has ended: its checkpoint is of no more use
+  double backoff_seconds = 0;      // re-queued after a crash: start it no sooner than this
+};
+
+/// The retry policy: what the daemon's config says of crashes and restarts.
+struct RetryPolicy {
+  std::uint32_t max_attempts = 3;        // daemon stops in a row without a new checkpoint
+  std::uint32_t max_worker_crashes = 3;  // crashes of the job's own worker
+  double crash_backoff_seconds = 10;     // before the start after the first crash, doubling
 };
 
 struct Transition {
@@ -65,11 +74,15 @@ struct WorkerEnd {
   WorkerExit exit;
   std::uint64_t memory_limit_bytes = 0;  // the worker's limit, for a crash's message
   bool daemon_stopping = false;          // the daemon is shutting down
+  RetryPolicy policy;
 };
 
-/// RUNNING -> terminal, or back to QUEUED when the daemon is stopping and the
-/// job was not cancelled. A job no longer RUNNING (deleted, settled) is left
-/// as it is, with no events.
+/// RUNNING -> terminal, or back to QUEUED: when the daemon is stopping and the
+/// job was not cancelled (TOO_MANY_ATTEMPTS instead after max_attempts such
+/// stops in a row without a new checkpoint), or when its worker crashed
+/// before max_worker_crashes (with a backoff of crash_backoff_seconds x 2^(n-1)
+/// after the n-th). A job no longer RUNNING (deleted, settled) is left as it
+/// is, with no events.
 Transition worker_ended(const v1::Job& job, const WorkerEnd& end, const Timestamp& now);
 
 /// AIP-151 cancel: QUEUED -> CANCELLED now; RUNNING is marked and its worker
@@ -78,9 +91,10 @@ Transition worker_ended(const v1::Job& job, const WorkerEnd& end, const Timestam
 Result<Transition> cancel(const v1::Job& job, const Timestamp& now);
 
 /// A job found RUNNING when the daemon starts (the daemon died or stopped
-/// while it ran): back to QUEUED, or FAILED with TOO_MANY_ATTEMPTS once it
-/// has been started `max_attempts` times.
-Transition recover(const v1::Job& job, int max_attempts, const Timestamp& now);
+/// while it ran): back to QUEUED, or FAILED with TOO_MANY_ATTEMPTS once the
+/// daemon has stopped `max_attempts` times in a row while the job ran without
+/// writing a new checkpoint (a job that checkpoints survives any number).
+Transition recover(const v1::Job& job, std::uint32_t max_attempts, const Timestamp& now);
 
 /// The result was removed by the retention policy.
 Transition expire_result(const v1::Job& job, const Timestamp& now);

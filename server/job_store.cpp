@@ -416,13 +416,16 @@ Result<JobPage> JobStore::list(const ListQuery& query) {
   return page;
 }
 
-Result<std::vector<v1::Job>> JobStore::queue_heads() {
+Result<std::vector<v1::Job>> JobStore::queue_heads(const std::vector<std::string>& excluded) {
+  std::string ids = "[";  // a JSON array for json_each(): job ids are hex
+  for (const std::string& id : excluded) ids += (ids.size() > 1 ? ",\"" : "\"") + id + "\"";
+  ids += "]";
   std::lock_guard lock(reader_->mutex);
   Statement q(reader_->db,
               "SELECT job FROM (SELECT job, row, ROW_NUMBER() OVER (PARTITION BY owner ORDER BY "
-              "priority DESC, row ASC) AS place FROM jobs WHERE state = ?) WHERE place = 1 "
-              "ORDER BY row ASC");
-  q.bind(1, std::int64_t(v1::Job::QUEUED));
+              "priority DESC, row ASC) AS place FROM jobs WHERE state = ? AND job_id NOT IN "
+              "(SELECT value FROM json_each(?))) WHERE place = 1 ORDER BY row ASC");
+  q.bind(1, std::int64_t(v1::Job::QUEUED)).bind(2, ids);
   return all_jobs(q, "the heads of the owners' queues");
 }
 

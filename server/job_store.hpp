@@ -77,9 +77,10 @@ class JobStore {
   Result<std::uint64_t> last_sequence(const std::string& job_id);
 
   Result<JobPage> list(const ListQuery& query);
-  /// Each owner's next QUEUED job (its highest priority, then its oldest):
-  /// the candidates of fair share, oldest first.
-  Result<std::vector<v1::Job>> queue_heads();
+  /// Each owner's next QUEUED job (its highest priority, then its oldest),
+  /// leaving out the jobs in `excluded`: the candidates of fair share, oldest
+  /// first.
+  Result<std::vector<v1::Job>> queue_heads(const std::vector<std::string>& excluded = {});
   /// Bytes of the scenarios stored for `owner`'s jobs, of every state.
   Result<std::uint64_t> stored_bytes(const std::string& owner);
   Result<std::vector<v1::Job>> in_state(v1::Job::State state);

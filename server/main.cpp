@@ -27,7 +27,9 @@ int main(int argc, char** argv) {
   // Flag values are kept in locals and copied over: proto setters cannot be
   // bound to CLI11 directly.
   std::string listen, data_dir, tls_cert, tls_key, tokens, log_level, log_format;
-  unsigned concurrency = 0, worker_threads = 0, max_attempts = 0, max_queued = 0, metrics_port = 0;
+  unsigned concurrency = 0, worker_threads = 0, max_attempts = 0, max_queued = 0, metrics_port = 0,
+           max_worker_crashes = 0;
+  double crash_backoff = 0;
   std::uint64_t max_nodes = 0, max_memory = 0, max_result = 0, worker_memory = 0,
                 retention_bytes = 0;
   bool insecure_anonymous = false, insecure_plaintext_tokens = false;
@@ -38,7 +40,12 @@ int main(int argc, char** argv) {
                  "Directory of the job database and results [./ldemd-data]");
   app.add_option("--concurrency", concurrency, "Jobs run at once [1]");
   app.add_option("--worker-threads", worker_threads, "OpenMP threads per job [all cores]");
-  app.add_option("--max-attempts", max_attempts, "Starts of a job before it fails [3]");
+  app.add_option("--max-attempts", max_attempts,
+                 "Daemon stops in a row without a new checkpoint before a job fails [3]");
+  app.add_option("--max-worker-crashes", max_worker_crashes,
+                 "Crashes of a job's worker before it fails (1: no retry) [3]");
+  app.add_option("--worker-crash-backoff", crash_backoff,
+                 "Seconds before a crashed job starts again, doubling [10]");
   app.add_option("--max-nodes", max_nodes,
                  "Largest scenario in lattice nodes [the memory limit / 256 B]");
   app.add_option("--max-memory-bytes", max_memory,
@@ -83,6 +90,8 @@ int main(int argc, char** argv) {
   flags.set_concurrency(concurrency);
   flags.set_worker_threads(worker_threads);
   flags.set_max_attempts(max_attempts);
+  flags.set_max_worker_crashes(max_worker_crashes);
+  flags.set_worker_crash_backoff_seconds(crash_backoff);
   limits->set_max_nodes(max_nodes);
   limits->set_max_memory_bytes(max_memory);
   limits->set_max_result_bytes(max_result);

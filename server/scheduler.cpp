@@ -95,7 +95,7 @@ Result<job_state::Transition> Scheduler::apply(const std::string& job_id, const 
 Status Scheduler::recover() {
   auto running = store_.in_state(v1::Job::RUNNING);
   if (!running.ok()) return running.status();
-  const int max_attempts = int(config_.max_attempts());
+  const std::uint32_t max_attempts = config_.max_attempts();
   for (const v1::Job& interrupted : running.value()) {
     auto recovered = apply(interrupted.job_id(), [&](const v1::Job& job) {
       return job_state::recover(job, max_attempts, now_timestamp());
@@ -129,7 +129,14 @@ bool Scheduler::start_next() {
     std::lock_guard lock(mutex_);
     if (stopping_ || running_.size() >= config_.concurrency()) return false;
   }
-  const auto heads = store_.queue_heads();
+  std::vector<std::string> waiting;  // crashed jobs in their backoff
+  {
+    std::lock_guard lock(mutex_);
+    const auto now = Clock::now();
+    std::erase_if(not_before_, [&](const auto& entry) { return entry.second <= now; });
+    for (const auto& [id, until] : not_before_) waiting.push_back(id);
+  }
+  const auto heads = store_.queue_heads(waiting);
   if (!heads.ok()) {
     spdlog::error("cannot read the queue: {}", heads.status().to_string());
     return false;
@@ -304,8 +311,14 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
       result->set_max_relative_residual(outcome->max_relative_residual());
     }
   }
-  job_state::WorkerEnd end{
-      outcome, result, result_failure, exit, config_.worker_memory_limit_bytes(), stopping};
+  job_state::WorkerEnd end{outcome,
+                           result,
+                           result_failure,
+                           exit,
+                           config_.worker_memory_limit_bytes(),
+                           stopping,
+                           {config_.max_attempts(), config_.max_worker_crashes(),
+                            config_.worker_crash_backoff_seconds()}};
   auto finished = apply(job_id, [&](const v1::Job& job) -> Result<job_state::Transition> {
     return job_state::worker_ended(job, end, now_timestamp());
   });
@@ -319,6 +332,12 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
   // A worker that crashed leaves its half-written result at once, not at the
   // next restart (the next attempt writes a new one from its checkpoint).
   if (job.state() != v1::Job::SUCCEEDED) remove_partial_result(paths_, job_id);
+  if (finished->actions.backoff_seconds > 0) {
+    std::lock_guard lock(mutex_);
+    not_before_[job_id] =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(finished->actions.backoff_seconds));
+  }
   if (finished->actions.remove_checkpoint) {
     remove_checkpoint(paths_, job_id);
     // A worker that died or was stopped leaves its half-written result.

@@ -109,6 +109,9 @@ class Scheduler {
   std::condition_variable changed_;
   std::map<std::string, Running> running_;
   LastStarts last_starts_;  // fair share: when each owner's jobs last started
+  // Crashed jobs and the time before which they are not started again (kept
+  // in memory: after a restart a crashed job may start at once).
+  std::map<std::string, std::chrono::steady_clock::time_point> not_before_;
   std::uint64_t starts_ = 0;
   bool wake_ = false;
   bool stopping_ = false;

@@ -145,8 +145,8 @@ TEST(Admission, ValidationsBeyondThePendingLimitAreResourceExhausted) {
   std::vector<std::unique_ptr<PendingValidation>> calls;
   for (int i = 0; i < 3; ++i)
     calls.push_back(std::make_unique<PendingValidation>(*stub, huge_scenario()));
-  // One runs, one waits: the last to arrive finds the queue full at once,
-  // and is the first answered (the others take seconds).
+  // One runs, one may wait: a call that finds the queue full is answered at
+  // once, before the others (which take seconds).
   const auto deadline = std::chrono::steady_clock::now() + scaled(30s);
   PendingValidation* first = nullptr;
   while (!first && std::chrono::steady_clock::now() < deadline) {
@@ -160,10 +160,14 @@ TEST(Admission, ValidationsBeyondThePendingLimitAreResourceExhausted) {
       << first->wait().error_message();
   EXPECT_EQ(error_reason(first->context()), "ADMISSION_BUSY");
   for (auto& call : calls) call->cancel();
+  // One, or two when the second came before the first had left the queue;
+  // never all three (one always runs).
   int busy = 0;
-  for (auto& call : calls)
-    busy += call->wait().error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED;
-  EXPECT_EQ(busy, 1);
+  for (auto& call : calls) {
+    busy += call->wait().error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED ? 1 : 0;
+  }
+  EXPECT_GE(busy, 1);
+  EXPECT_LE(busy, 2);
 }
 
 TEST(Admission, SigtermDuringAHugeValidationStopsTheDaemonAtOnce) {

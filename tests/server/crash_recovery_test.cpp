@@ -8,34 +8,6 @@
 namespace ldem::testing {
 namespace {
 
-const std::string kSame = std::string(LDEM_SOURCE_DIR) + "/tests/server/h5_same.py";
-
-fs::path result_of(const Daemon& daemon, const std::string& job_id) {
-  return daemon.data_dir() / "results" / (job_id + ".h5");
-}
-
-// Waits until the job has written a checkpoint and run past it.
-std::uint64_t wait_for_checkpoint(v1::JobService::Stub& stub, const std::string& id) {
-  const auto deadline = std::chrono::steady_clock::now() + scaled(120s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    auto job = get_job(stub, id);
-    if (job && job->checkpoint_step() > 0 && job->progress().step() > job->checkpoint_step()) {
-      return job->checkpoint_step();
-    }
-    std::this_thread::sleep_for(10ms);
-  }
-  ADD_FAILURE() << "job " << id << " wrote no checkpoint";
-  return 0;
-}
-
-// The result of the same scenario run start to end without interruption.
-fs::path uninterrupted_result(Daemon& daemon, const v1::Scenario& scenario) {
-  auto stub = daemon.stub();
-  const v1::Job job = submit(*stub, scenario);
-  wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED);
-  return result_of(daemon, job.job_id());
-}
-
 TEST(CrashRecovery, AfterSigkillEveryJobIsThereAndTheInterruptedOneResumesToTheSameResult) {
   Daemon daemon({"--concurrency", "1", "--checkpoint-interval", "0.2"});
   auto stub = daemon.stub();

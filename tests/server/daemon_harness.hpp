@@ -337,6 +337,35 @@ inline std::string write_file(const fs::path& path, const std::string& data) {
   return hash.ok() ? to_hex(hash.value()) : "";
 }
 
+/// tests/server/h5_same.py: exit 0 when two result files hold the same data.
+inline const std::string kSame = std::string(LDEM_SOURCE_DIR) + "/tests/server/h5_same.py";
+
+inline fs::path result_of(const Daemon& daemon, const std::string& job_id) {
+  return daemon.data_dir() / "results" / (job_id + ".h5");
+}
+
+/// Waits until the job has written a checkpoint and run past it.
+inline std::uint64_t wait_for_checkpoint(v1::JobService::Stub& stub, const std::string& id) {
+  const auto deadline = std::chrono::steady_clock::now() + scaled(std::chrono::seconds(120));
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto job = get_job(stub, id);
+    if (job && job->checkpoint_step() > 0 && job->progress().step() > job->checkpoint_step()) {
+      return job->checkpoint_step();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ADD_FAILURE() << "job " << id << " wrote no checkpoint";
+  return 0;
+}
+
+/// The result of the same scenario run start to end without interruption.
+inline fs::path uninterrupted_result(Daemon& daemon, const v1::Scenario& scenario) {
+  auto stub = daemon.stub();
+  const v1::Job job = submit(*stub, scenario);
+  wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED);
+  return result_of(daemon, job.job_id());
+}
+
 /// Runs a shell command, returning its exit code.
 inline int shell(const std::string& command) {
   const int status = std::system(command.c_str());

@@ -28,6 +28,17 @@ v1::Job job_in(v1::Job::State state, int attempt = 0, bool cancel_requested = fa
   return job;
 }
 
+// A running job whose current attempt started from its latest checkpoint
+// (it wrote none since), stopped `stalls` times in a row already that way,
+// and whose worker crashed `crashes` times.
+v1::Job stalled(int attempt, std::uint32_t stalls, std::uint32_t crashes = 0) {
+  v1::Job job = job_in(v1::Job::RUNNING, attempt);
+  job.set_attempt_start_step(job.checkpoint_step());
+  job.set_interruptions_without_progress(stalls);
+  job.set_worker_crashes(crashes);
+  return job;
+}
+
 v1::WorkerOutcome outcome(v1::Job::State state, const std::string& reason = "") {
   v1::WorkerOutcome o;
   o.set_state(state);
@@ -157,10 +168,16 @@ std::vector<Row> rows() {
       becomes("worker killed after a cancel", job_in(S::RUNNING, 1, true),
               worker(ended(std::nullopt)), S::CANCELLED, {"CANCELLED", "outcome:CANCELLED"},
               ended_actions()),
-      becomes("worker crashes", job_in(S::RUNNING, 1), worker(ended(std::nullopt)), S::FAILED,
-              {"FAILED", "outcome:FAILED"}, ended_actions(), -1, "WORKER_CRASHED"),
+      becomes("worker crashes: re-queued", job_in(S::RUNNING, 1), worker(ended(std::nullopt)),
+              S::QUEUED, {"QUEUED"}, {}, 1),
+      becomes("worker crashes the max_worker_crashes-th time", stalled(3, 0, 2),
+              worker(ended(std::nullopt)), S::FAILED, {"FAILED", "outcome:FAILED"}, ended_actions(),
+              -1, "WORKER_CRASHED"),
       becomes("daemon stops while it runs", job_in(S::RUNNING, 1),
               worker(ended(std::nullopt, true, /*stopping=*/true)), S::QUEUED, {"QUEUED"}, {}, 1),
+      becomes("daemon stops a third time with no new checkpoint", stalled(3, 2),
+              worker(ended(std::nullopt, true, /*stopping=*/true)), S::FAILED,
+              {"FAILED", "outcome:FAILED"}, ended_actions(), 3, "TOO_MANY_ATTEMPTS"),
       becomes("daemon stops while a cancelled job winds down", job_in(S::RUNNING, 1, true),
               worker(ended(outcome(S::CANCELLED), true, /*stopping=*/true)), S::CANCELLED,
               {"CANCELLED", "outcome:CANCELLED"}, ended_actions()),
@@ -168,8 +185,10 @@ std::vector<Row> rows() {
               worker(ended(outcome(S::SUCCEEDED))), S::CANCELLED, {}, {}),
       becomes("recovered after a restart", job_in(S::RUNNING, 1), recover_with(3), S::QUEUED,
               {"QUEUED"}, {}, 1),
-      becomes("recovered once too often", job_in(S::RUNNING, 3), recover_with(3), S::FAILED,
-              {"FAILED", "outcome:FAILED"}, ended_actions(), 3, "TOO_MANY_ATTEMPTS"),
+      becomes("recovered once too often without a new checkpoint", stalled(3, 2), recover_with(3),
+              S::FAILED, {"FAILED", "outcome:FAILED"}, ended_actions(), 3, "TOO_MANY_ATTEMPTS"),
+      becomes("recovered after any number of restarts that each checkpointed",
+              job_in(S::RUNNING, 50), recover_with(3), S::QUEUED, {"QUEUED"}, {}, 50),
   };
 }
 
@@ -221,6 +240,7 @@ TEST(JobState, ASucceededOutcomeCarriesTheResultAndACrashSaysHowTheWorkerDied) {
   EXPECT_EQ(done.events.back().outcome().result().size_bytes(), 1234u);
 
   WorkerEnd crash = ended(std::nullopt);
+  crash.policy.max_worker_crashes = 1;  // no retry: the crash fails the job
   crash.memory_limit_bytes = 1 << 20;
   crash.exit.stderr_tail = "std::bad_alloc";
   const Transition crashed = worker_ended(job_in(v1::Job::RUNNING, 1), crash, at(9));
@@ -229,6 +249,47 @@ TEST(JobState, ASucceededOutcomeCarriesTheResultAndACrashSaysHowTheWorkerDied) {
   EXPECT_NE(message.find("out-of-memory killer"), std::string::npos) << message;
   EXPECT_NE(message.find("std::bad_alloc"), std::string::npos) << message;
   EXPECT_NE(message.find("1048576 bytes"), std::string::npos) << message;
+}
+
+// Crashes of the job's own worker are retried with a doubling backoff up to
+// max_worker_crashes; restarts of the daemon count only when the job wrote
+// no checkpoint meanwhile, and a new checkpoint resets that count.
+TEST(JobState, CrashesBackOffAndOnlyStallsOfTheDaemonCountAgainstTheJob) {
+  WorkerEnd crash = ended(std::nullopt);
+  crash.policy = {3, 4, 2.5};
+  v1::Job job = job_in(v1::Job::RUNNING, 1);
+  std::vector<double> backoffs;
+  for (int i = 0; i < 4; ++i) {
+    const Transition t = worker_ended(job, crash, at(9));
+    backoffs.push_back(t.actions.backoff_seconds);
+    EXPECT_EQ(t.job.worker_crashes(), std::uint32_t(i + 1));
+    if (i < 3) {
+      ASSERT_EQ(t.job.state(), v1::Job::QUEUED);
+      const std::string& message = t.events.back().state_change().message();
+      EXPECT_NE(message.find("worker crash " + std::to_string(i + 1) + " of 4"), std::string::npos)
+          << message;
+      EXPECT_NE(message.find("resumes from the checkpoint at step 40"), std::string::npos)
+          << message;
+    } else {
+      EXPECT_EQ(t.job.state(), v1::Job::FAILED);
+      EXPECT_NE(t.job.failure().message().find("crash 4 of max_worker_crashes 4"),
+                std::string::npos)
+          << t.job.failure().message();
+    }
+    job = t.job;
+    job.set_state(v1::Job::RUNNING);
+  }
+  EXPECT_EQ(backoffs, (std::vector<double>{2.5, 5, 10, 0}));
+
+  // Two stalled restarts, then one after a new checkpoint: the count restarts.
+  v1::Job restarted = stalled(2, 2);
+  restarted.set_checkpoint_step(80);  // past the step the attempt started from
+  const Transition t = recover(restarted, 3, at(9));
+  EXPECT_EQ(t.job.state(), v1::Job::QUEUED);
+  EXPECT_EQ(t.job.interruptions_without_progress(), 0u);
+  const auto next = start(t.job, true, at(10));
+  ASSERT_TRUE(next.ok());
+  EXPECT_EQ(next->job.attempt_start_step(), 80u);
 }
 
 TEST(JobState, ProgressAndExpiryChangeTheRecordButNotTheState) {

@@ -28,7 +28,7 @@ std::vector<pid_t> workers_of(pid_t daemon) {
 }
 
 TEST(WorkerFailure, AWorkerKilledWithSigkillFailsOnlyItsJobWithTheReason) {
-  Daemon daemon({"--concurrency", "2"});
+  Daemon daemon({"--concurrency", "2", "--max-worker-crashes", "1"});
   auto stub = daemon.stub();
   const v1::Job victim = submit(*stub, long_scenario(20));
   wait_for_step(*stub, victim.job_id(), 5);
@@ -46,6 +46,8 @@ TEST(WorkerFailure, AWorkerKilledWithSigkillFailsOnlyItsJobWithTheReason) {
   EXPECT_EQ(failed.failure().reason(), "WORKER_CRASHED");
   EXPECT_NE(failed.failure().message().find("killed by signal 9"), std::string::npos)
       << failed.failure().message();
+  EXPECT_NE(failed.failure().message().find("crash 1 of max_worker_crashes 1"), std::string::npos)
+      << failed.failure().message();
   const Watched w = watch(*stub, victim.job_id());
   ASSERT_TRUE(w.status.ok()) << w.status.error_code() << " " << w.status.error_message();
   ASSERT_FALSE(w.events.empty());
@@ -56,6 +58,39 @@ TEST(WorkerFailure, AWorkerKilledWithSigkillFailsOnlyItsJobWithTheReason) {
   const v1::Job after = submit(*stub, small_scenario());
   wait_for_state(*stub, after.job_id(), v1::Job::SUCCEEDED);
   EXPECT_FALSE(fs::exists(daemon.data_dir() / "results" / (victim.job_id() + ".h5")));
+}
+
+// By default a crashed worker is retried: the job goes back to the queue,
+// waits its backoff, resumes from its checkpoint and ends with the result an
+// uninterrupted run gives, bit for bit.
+TEST(WorkerFailure, AKilledWorkerIsRetriedFromItsCheckpointToTheSameResult) {
+  Daemon daemon({"--checkpoint-interval", "0.2", "--worker-crash-backoff", "0.2"});
+  auto stub = daemon.stub();
+  const v1::Scenario scenario = long_scenario(3);
+  const v1::Job job = submit(*stub, scenario);
+  const std::uint64_t checkpoint = wait_for_checkpoint(*stub, job.job_id());
+  ASSERT_GT(checkpoint, 0u);
+  const auto workers = workers_of(daemon.pid());
+  ASSERT_EQ(workers.size(), 1u);
+  ASSERT_EQ(kill(workers[0], SIGKILL), 0);
+
+  const v1::Job done = wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED);
+  EXPECT_EQ(done.worker_crashes(), 1u);
+  EXPECT_EQ(done.attempt(), 2);
+  const Watched w = watch(*stub, job.job_id());
+  ASSERT_TRUE(w.status.ok()) << w.status.error_message();
+  bool requeued = false;
+  for (const auto& e : w.events) {
+    if (e.has_state_change() && e.state_change().state() == v1::Job::QUEUED) {
+      const std::string& message = e.state_change().message();
+      requeued = message.find("worker crash 1 of 3") != std::string::npos &&
+                 message.find("killed by signal 9") != std::string::npos;
+    }
+  }
+  EXPECT_TRUE(requeued);
+  const fs::path reference = uninterrupted_result(daemon, scenario);
+  EXPECT_EQ(
+      shell(kSame + " " + result_of(daemon, job.job_id()).string() + " " + reference.string()), 0);
 }
 
 TEST(WorkerFailure, AScenarioThatExhaustsTheWorkersMemoryLimitFailsWithOutOfMemory) {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test: the release build's unit, validation, client and server tests
-# (the paper-sized runs need an optimised build), then the core's unit tests
+# (the paper-sized runs need an optimised build) and a 90 s soak of the daemon
+# (tests/soak), then the core's unit tests
 # again under AddressSanitizer + UndefinedBehaviorSanitizer, then the daemon's
 # tests under ThreadSanitizer (only those: they are the multi-threaded code);
 # between the two, the fuzz targets for 45 s each (scripts/run-fuzz.sh).
@@ -9,6 +10,7 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh release
 ctest --preset release -j 2
+/usr/bin/python3 tests/soak/soak.py build/release/server/ldemd --seconds 90 --seed 1
 cmake --preset asan >/dev/null
 unit_tests=(ldem_bench)  # for bench_smoke, labelled unit too
 for t in $(cd tests && find core -name '*_test.cpp' | sort); do

@@ -268,10 +268,8 @@ TEST(Admission, ARequestIdReusedForAnotherRequestIsAlreadyExists) {
   v1::SubmitJobRequest request;
   *request.mutable_scenario() = small_scenario();
   request.set_request_id("3c1f9a2e-reused");
-  v1::Job first, retried;
+  v1::Job first;  // (the same request again gives it back: job_lifecycle_test)
   ASSERT_TRUE(stub->SubmitJob(context().get(), request, &first).ok());
-  ASSERT_TRUE(stub->SubmitJob(context().get(), request, &retried).ok());
-  EXPECT_EQ(retried.job_id(), first.job_id());
   for (const auto& change : std::vector<std::function<void(v1::SubmitJobRequest&)>>{
            [](v1::SubmitJobRequest& r) {
              r.mutable_scenario()->mutable_time()->set_end_time(0.04);

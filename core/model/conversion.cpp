@@ -91,11 +91,10 @@ bool Conversion::positive(const std::string& field, double v) {
   return true;
 }
 
-bool Conversion::short_text(const std::string& field, const std::string& text,
-                            std::size_t max) {
+bool Conversion::short_text(const std::string& field, const std::string& text, std::size_t max) {
   if (text.size() > max) {
-    add(field, "must be at most " + std::to_string(max) + " bytes, got " +
-                   std::to_string(text.size()));
+    add(field,
+        "must be at most " + std::to_string(max) + " bytes, got " + std::to_string(text.size()));
     return false;
   }
   return true;

@@ -127,9 +127,9 @@ void convert_materials(Conversion& c) {
     }
     if (c.positive(path + ".young_modulus", p.young_modulus()) &&
         p.young_modulus() > kMaxYoungModulus) {
-      c.add(path + ".young_modulus",
-            "must be at most " + num(kMaxYoungModulus) + " Pa (diamond's is 1.2e12), got " +
-                num(p.young_modulus()) + ": is it in Pa?");
+      c.add(path + ".young_modulus", "must be at most " + num(kMaxYoungModulus) +
+                                         " Pa (diamond's is 1.2e12), got " +
+                                         num(p.young_modulus()) + ": is it in Pa?");
     }
     const bool dilatation = check_poisson(c, path, p);
     if (c.positive(path + ".density", p.density()) && p.density() > kMaxDensity) {

@@ -54,8 +54,7 @@ void convert_outputs(Conversion& c) {
   for (const v1::LineProbe& l : o.lines()) line_points += l.count();
   if (line_points > kMaxTotalLinePoints) {
     c.add("outputs.lines", "at most " + std::to_string(kMaxTotalLinePoints) +
-                               " points on all lines together, got " +
-                               std::to_string(line_points));
+                               " points on all lines together, got " + std::to_string(line_points));
   }
   for (int i = 0; i < o.probes_size(); ++i) {
     const v1::PointProbe& p = o.probes(i);

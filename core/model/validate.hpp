@@ -50,7 +50,7 @@ inline constexpr std::size_t kMaxNameBytes = 256;  // every name: scenario, mate
 inline constexpr std::size_t kMaxDescriptionBytes = 64 * 1024;
 inline constexpr int kMaxProbes = 5000;
 inline constexpr int kMaxLines = 1000;
-inline constexpr std::uint32_t kMaxLinePoints = 100000;    // per line
+inline constexpr std::uint32_t kMaxLinePoints = 100000;        // per line
 inline constexpr std::uint64_t kMaxTotalLinePoints = 1000000;  // all lines together
 /// Young's modulus above this is refused: diamond's is 1.2e12 Pa, and the
 /// lattice's stiffness times its strains must stay far inside double range.

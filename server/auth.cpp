@@ -95,10 +95,10 @@ std::optional<std::string> Authenticator::owner(const grpc::ServerContextBase& c
   // Every token is compared, in constant time, so that timing does not tell
   // how much of a guess was right.
   std::optional<std::string> found;
-  for (const auto& [known, owner] : *table) {
+  for (const auto& [known, known_owner] : *table) {
     if (known.size() == token.size() &&
         CRYPTO_memcmp(known.data(), token.data(), token.size()) == 0) {
-      found = owner;
+      found = known_owner;
     }
   }
   if (!found) *error = grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "unknown token");

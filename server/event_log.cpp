@@ -91,6 +91,15 @@ Result<std::vector<v1::JobEvent>> EventLog::read(const std::string& job_id, std:
                                          tail.recent.begin() + std::ptrdiff_t(first + count));
       }
     }
+    const auto gone = retired_.find(job_id);
+    if (gone != retired_.end() && !gone->second.events.empty() &&
+        from >= gone->second.events.front().sequence()) {
+      const std::vector<v1::JobEvent>& kept = gone->second.events;
+      const std::size_t first = std::min<std::size_t>(from - kept.front().sequence(), kept.size());
+      const std::size_t count = std::min(limit, kept.size() - first);
+      return std::vector<v1::JobEvent>(kept.begin() + std::ptrdiff_t(first),
+                                       kept.begin() + std::ptrdiff_t(first + count));
+    }
   }
   // Older than memory holds, or a job whose log is closed: every published
   // event is in the database.
@@ -118,6 +127,20 @@ Result<bool> EventLog::wait(const std::string& job_id, std::uint64_t from,
   if (from < it->second.next_sequence) return false;
   it->second.waiters.push_back(std::move(waiter));
   return true;
+}
+
+Status EventLog::retire(const std::string& job_id) {
+  auto last = store_.last_sequence(job_id);
+  if (!last.ok()) return last.status();
+  const std::uint64_t kept = memory_events_per_job_;
+  const std::uint64_t from = last.value() > kept ? last.value() - kept + 1 : 1;
+  auto events = store_.events(job_id, from, kept);
+  if (!events.ok()) return events.status();
+  const auto now = std::chrono::steady_clock::now();
+  std::lock_guard lock(mutex_);
+  std::erase_if(retired_, [&](const auto& r) { return now - r.second.at > kRetiredSeconds; });
+  retired_[job_id] = {std::move(events).value(), now};
+  return {};
 }
 
 void EventLog::forget(const std::string& job_id) {

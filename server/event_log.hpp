@@ -7,6 +7,7 @@
 // the older events back from the database.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -52,8 +53,16 @@ class EventLog {
   /// already exists, or the job has ended or is gone; read again.
   Result<bool> wait(const std::string& job_id, std::uint64_t from, std::weak_ptr<LogWaiter> waiter);
 
+  /// Keeps the job's last events (up to the memory bound) for
+  /// kRetiredSeconds, so that a watcher that was behind when the job is
+  /// deleted still reads it through to its outcome. Call before the job's
+  /// rows are removed.
+  Status retire(const std::string& job_id);
   /// Wakes the job's waiters and forgets the job (it was deleted).
   void forget(const std::string& job_id);
+
+  /// How long a deleted job's last events stay readable.
+  static constexpr std::chrono::seconds kRetiredSeconds{60};
 
  private:
   // The in-memory end of a live job's log. A tail exists only for a job that
@@ -72,6 +81,12 @@ class EventLog {
   std::mutex publish_mutex_;  // one publisher at a time: sequences, then the database
   std::mutex mutex_;          // tails_
   std::map<std::string, Tail> tails_;
+  // Deleted jobs' last events and when they were retired (see retire()).
+  struct Retired {
+    std::vector<v1::JobEvent> events;
+    std::chrono::steady_clock::time_point at;
+  };
+  std::map<std::string, Retired> retired_;
 };
 
 }  // namespace ldem::server

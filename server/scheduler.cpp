@@ -387,6 +387,12 @@ Status Scheduler::remove(const std::string& job_id) {
   }
   {
     std::lock_guard job_lock(job_mutex_);
+    // Watchers that are behind read the end of the log from memory, through
+    // to the outcome, instead of finding the job gone.
+    if (Status kept = log_.retire(job_id); !kept.ok()) {
+      spdlog::warn("job {}: its last events are not kept for late watchers: {}", job_id,
+                   kept.message());
+    }
     Status removed = store_.remove(job_id);
     if (!removed.ok()) return removed;
   }

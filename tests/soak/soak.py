@@ -33,7 +33,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SAME = os.path.join(ROOT, "tests/server/h5_same.py")
-END_TIMES = (0.5, 2.0, 4.0)  # the scenario variants: small_valid run this long (s)
+END_TIMES = (1.0, 4.0, 12.0)  # the scenario variants: small_valid run this long (s)
 
 
 def load_stubs(out):
@@ -219,10 +219,12 @@ def main():
                 w.start()
                 watchers.append(w)
             elif action == "cancel" and ids:
-                job_id = rng.choice(ids)
+                # Mostly one of the latest submits, which are likely still queued or running.
+                job_id = rng.choice(ids[-4:] if rng.random() < 0.8 else ids)
                 try:
                     call(daemon, "CancelJob", pb.CancelJobRequest(job_id=job_id))
                     cancelled.add(job_id)
+                    counts["cancel_accepted"] = counts.get("cancel_accepted", 0) + 1
                 except grpc.RpcError as e:
                     if e.code() != grpc.StatusCode.FAILED_PRECONDITION:  # already ended
                         problems.append("cancel %s: %s" % (job_id, e.details()))

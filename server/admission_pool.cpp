@@ -36,20 +36,10 @@ bool AdmissionPool::submit(Task task, Clock::time_point deadline, std::stop_sour
     std::lock_guard lock(mutex_);
     if (closing_ || queue_.size() >= max_queued_) return false;
     pending_.emplace_back(deadline, stop);
-    queue_.push_back({std::move(task), deadline, std::move(stop)});
+    queue_.push_back({std::move(task), std::move(stop)});
   }
   ready_.notify_one();
   return true;
-}
-
-std::size_t AdmissionPool::queued() const {
-  std::lock_guard lock(mutex_);
-  return queue_.size();
-}
-
-std::size_t AdmissionPool::running() const {
-  std::lock_guard lock(mutex_);
-  return running_;
 }
 
 void AdmissionPool::work() {
@@ -59,7 +49,6 @@ void AdmissionPool::work() {
     if (queue_.empty()) return;  // closing, nothing left to answer
     Entry entry = std::move(queue_.front());
     queue_.pop_front();
-    ++running_;
     lock.unlock();
     entry.task(entry.stop.get_token());
     entry.task = nullptr;
@@ -67,7 +56,6 @@ void AdmissionPool::work() {
     // the system instead of keeping the peak for the daemon's lifetime.
     ::malloc_trim(0);
     lock.lock();
-    --running_;
     pending_.remove_if([&](const auto& p) { return p.second == entry.stop; });
   }
 }

@@ -37,26 +37,20 @@ class AdmissionPool {
   /// False, and the task is not run, when `max_queued` tasks already wait.
   bool submit(Task task, Clock::time_point deadline, std::stop_source stop);
 
-  /// Tasks waiting and running, for metrics and tests.
-  std::size_t queued() const;
-  std::size_t running() const;
-
  private:
   struct Entry {
     Task task;
-    Clock::time_point deadline;
     std::stop_source stop;
   };
   void work();
   void watch_deadlines(std::stop_token stop);
 
   const std::size_t max_queued_;
-  mutable std::mutex mutex_;
+  std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<Entry> queue_;
   // Deadlines of the tasks queued or running (both can be stopped).
   std::list<std::pair<Clock::time_point, std::stop_source>> pending_;
-  std::size_t running_ = 0;
   bool closing_ = false;
   std::vector<std::thread> threads_;
   std::jthread watchdog_;

@@ -70,6 +70,20 @@ grpc::Status guarded(grpc::CallbackServerContext& context,
   }
 }
 
+// RESOURCE_EXHAUSTED OVER_LIMIT: the scenario `what` (its `estimate` of
+// `quantity`), over the server's limits.<key>.
+grpc::Status over_limit(grpc::CallbackServerContext& context, const char* quantity,
+                        const std::string& what, std::uint64_t estimate, std::uint64_t limit,
+                        const char* unit, const char* key) {
+  return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
+                      "the scenario " + what + "; this server's limit is " + std::to_string(limit) +
+                          unit + " (limits." + key + ")",
+                      "OVER_LIMIT",
+                      {{"quantity", quantity},
+                       {"estimate", std::to_string(estimate)},
+                       {"limit", std::to_string(limit)}});
+}
+
 grpc::Status invalid(grpc::CallbackServerContext& context, const std::string& field,
                      const std::string& reason) {
   v1::ValidationReport report;
@@ -137,25 +151,13 @@ grpc::Status JobServiceImpl::check_limits(grpc::CallbackServerContext& context,
   const std::uint64_t bytes = estimate_state_bytes(grid);
   const auto& limits = config_.limits();
   if (limits.max_nodes() > 0 && nodes > limits.max_nodes()) {
-    return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
-                        "the scenario has " + std::to_string(nodes) +
-                            " lattice nodes; this server's limit is " +
-                            std::to_string(limits.max_nodes()) + " (limits.max_nodes)",
-                        "OVER_LIMIT",
-                        {{"quantity", "nodes"},
-                         {"estimate", std::to_string(nodes)},
-                         {"limit", std::to_string(limits.max_nodes())}});
+    return over_limit(context, "nodes", "has " + std::to_string(nodes) + " lattice nodes", nodes,
+                      limits.max_nodes(), "", "max_nodes");
   }
   if (limits.max_memory_bytes() > 0 && bytes > limits.max_memory_bytes()) {
-    return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
-                        "the scenario needs about " + std::to_string(bytes) +
-                            " bytes of memory; this server's limit is " +
-                            std::to_string(limits.max_memory_bytes()) +
-                            " bytes (limits.max_memory_bytes)",
-                        "OVER_LIMIT",
-                        {{"quantity", "memory_bytes"},
-                         {"estimate", std::to_string(bytes)},
-                         {"limit", std::to_string(limits.max_memory_bytes())}});
+    return over_limit(context, "memory_bytes",
+                      "needs about " + std::to_string(bytes) + " bytes of memory", bytes,
+                      limits.max_memory_bytes(), " bytes", "max_memory_bytes");
   }
   return grpc::Status::OK;
 }
@@ -163,24 +165,17 @@ grpc::Status JobServiceImpl::check_limits(grpc::CallbackServerContext& context,
 grpc::Status JobServiceImpl::check_estimates(grpc::CallbackServerContext& context,
                                              const ModelReport& report) {
   const auto& limits = config_.limits();
-  const auto over = [&](const char* quantity, const char* what, std::uint64_t estimate,
-                        std::uint64_t limit, const char* key) {
-    return error_status(context, grpc::StatusCode::RESOURCE_EXHAUSTED,
-                        std::string("the scenario ") + what + " about " + std::to_string(estimate) +
-                            " bytes; this server's limit is " + std::to_string(limit) +
-                            " bytes (limits." + key + ")",
-                        "OVER_LIMIT",
-                        {{"quantity", quantity},
-                         {"estimate", std::to_string(estimate)},
-                         {"limit", std::to_string(limit)}});
-  };
   if (limits.max_memory_bytes() > 0 && report.memory_estimate_bytes > limits.max_memory_bytes()) {
-    return over("memory_bytes", "needs", report.memory_estimate_bytes, limits.max_memory_bytes(),
-                "max_memory_bytes");
+    return over_limit(
+        context, "memory_bytes",
+        "needs about " + std::to_string(report.memory_estimate_bytes) + " bytes of memory",
+        report.memory_estimate_bytes, limits.max_memory_bytes(), " bytes", "max_memory_bytes");
   }
   if (limits.max_result_bytes() > 0 && report.result_estimate_bytes > limits.max_result_bytes()) {
-    return over("result_bytes", "writes a result of", report.result_estimate_bytes,
-                limits.max_result_bytes(), "max_result_bytes");
+    return over_limit(
+        context, "result_bytes",
+        "writes a result of about " + std::to_string(report.result_estimate_bytes) + " bytes",
+        report.result_estimate_bytes, limits.max_result_bytes(), " bytes", "max_result_bytes");
   }
   return grpc::Status::OK;
 }

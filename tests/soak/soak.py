@@ -36,28 +36,17 @@ SAME = os.path.join(ROOT, "tests/server/h5_same.py")
 END_TIMES = (1.0, 4.0, 12.0)  # the scenario variants: small_valid run this long (s)
 
 
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+import daemon_bench  # noqa: E402  (the stubs and the small scenario, shared with the bench)
+
+
 def load_stubs(out):
-    protos = [os.path.join(ROOT, "proto/ldem/v1", p) for p in ("scenario.proto", "service.proto")]
-    subprocess.run(
-        ["protoc", "--proto_path=" + os.path.join(ROOT, "proto"), "--python_out=" + out,
-         "--grpc_out=" + out, "--plugin=protoc-gen-grpc=/usr/bin/grpc_python_plugin"] + protos,
-        check=True)
-    for d in ("ldem", "ldem/v1"):
-        open(os.path.join(out, d, "__init__.py"), "a").close()
-    sys.path.insert(0, out)
-    global grpc, pb, rpc, scenario_pb, text_format
+    """The Python stubs of proto/, generated into `out` by daemon_bench."""
+    daemon_bench.load_stubs(out)
+    global grpc, pb, rpc
     import grpc
-    from google.protobuf import text_format
-    from ldem.v1 import scenario_pb2 as scenario_pb
     from ldem.v1 import service_pb2 as pb
     from ldem.v1 import service_pb2_grpc as rpc
-
-
-def scenario(end_time):
-    s = text_format.Parse(open(os.path.join(ROOT, "tests/data/small_valid.textproto")).read(),
-                          scenario_pb.Scenario())
-    s.time.end_time = end_time
-    return s
 
 
 class Daemon:
@@ -186,7 +175,8 @@ def main():
         # References: each variant run once, undisturbed.
         references = {}
         for k, end in enumerate(END_TIMES):
-            job = call(daemon, "SubmitJob", pb.SubmitJobRequest(scenario=scenario(end)))
+            request = pb.SubmitJobRequest(scenario=daemon_bench.small_scenario(end))
+            job = call(daemon, "SubmitJob", request)
             while job.state != pb.Job.SUCCEEDED:
                 time.sleep(0.05)
                 job = call(daemon, "GetJob", pb.GetJobRequest(job_id=job.job_id))
@@ -207,7 +197,8 @@ def main():
             if action == "submit":
                 k, request_id = rng.randrange(len(END_TIMES)), "soak-%d-%d" % (args.seed, n)
                 n += 1
-                request = pb.SubmitJobRequest(scenario=scenario(END_TIMES[k]), request_id=request_id)
+                request = pb.SubmitJobRequest(scenario=daemon_bench.small_scenario(END_TIMES[k]),
+                                              request_id=request_id)
                 job = call(daemon, "SubmitJob", request)
                 # A retry of the same request (as after a cut) must give the same job.
                 again = call(daemon, "SubmitJob", request)

@@ -292,15 +292,23 @@ std::string damaged_scenario() {
   return text;
 }
 
+// Runs `m` whole into whole.h5, and again cancelled at step 90 and resumed
+// from that checkpoint into resumed.h5 (the caller compares the two).
+Result<RunOutcome> whole_and_resumed(const Model& m, const Dir& dir) {
+  RunObserver observer;
+  if (Result<RunOutcome> whole = run(request_for(m, dir / "whole.h5"), observer); !whole.ok()) {
+    return whole.status();
+  }
+  EXPECT_EQ(run_and_cancel(m, dir / "a.h5", dir / "run.ckpt", 90, {}, true).code(),
+            StatusCode::kCancelled);
+  RunRequest r = request_for(m, dir / "resumed.h5");
+  r.resume_from = dir / "run.ckpt";
+  return run(r, observer);
+}
+
 TEST_F(CheckpointRun, DamagedRunResumesBitwise) {
   const Model damaged = model_of(damaged_scenario());
-  NoOp observer;
-  ASSERT_TRUE(run(request_for(damaged, dir_ / "whole_damaged.h5"), observer).ok());
-  EXPECT_EQ(run_and_cancel(damaged, dir_ / "a.h5", dir_ / "run.ckpt", 90, {}, true).code(),
-            StatusCode::kCancelled);
-  RunRequest r = request_for(damaged, dir_ / "resumed.h5");
-  r.resume_from = dir_ / "run.ckpt";
-  Result<RunOutcome> out = run(r, observer);
+  Result<RunOutcome> out = whole_and_resumed(damaged, dir_);
   ASSERT_TRUE(out.ok()) << out.status().to_string();
   // Bars broke both before and after the checkpoint, and the ledger saw it.
   std::size_t before = 0, after = 0;
@@ -309,7 +317,7 @@ TEST_F(CheckpointRun, DamagedRunResumesBitwise) {
   }
   EXPECT_GT(before, 0u);
   EXPECT_GT(after, 0u);
-  expect_identical(dir_ / "whole_damaged.h5", dir_ / "resumed.h5");
+  expect_identical(dir_ / "whole.h5", dir_ / "resumed.h5");
   const testing::Hdf5Contents contents = testing::read_hdf5_contents(dir_ / "resumed.h5");
   EXPECT_EQ(contents.entries.count("/damage/break_time"), 1u);
   EXPECT_EQ(contents.entries.count("/energy/fracture"), 1u);
@@ -324,13 +332,7 @@ TEST_F(CheckpointRun, DamagedRunOnTheDilatationLatticeResumesBitwise) {
   text.replace(text.find(nu), nu.size(), "poisson_ratio: 0.35");
   const Model damaged = model_of(text);
   ASSERT_TRUE(damaged.materials[0].has_dilatation());
-  NoOp observer;
-  ASSERT_TRUE(run(request_for(damaged, dir_ / "whole.h5"), observer).ok());
-  EXPECT_EQ(run_and_cancel(damaged, dir_ / "a.h5", dir_ / "run.ckpt", 90, {}, true).code(),
-            StatusCode::kCancelled);
-  RunRequest r = request_for(damaged, dir_ / "resumed.h5");
-  r.resume_from = dir_ / "run.ckpt";
-  Result<RunOutcome> out = run(r, observer);
+  Result<RunOutcome> out = whole_and_resumed(damaged, dir_);
   ASSERT_TRUE(out.ok()) << out.status().to_string();
   EXPECT_GT(out->records.energy.fracture.back(), 0);
   expect_identical(dir_ / "whole.h5", dir_ / "resumed.h5");

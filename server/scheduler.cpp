@@ -319,6 +319,11 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
                            stopping,
                            {config_.max_attempts(), config_.max_worker_crashes(),
                             config_.worker_crash_backoff_seconds()}};
+  // A worker that ended without renaming its result leaves its half-written
+  // `.partial`; it goes before the job's new state is visible, so whoever
+  // reads that state never finds it (the next attempt writes a new one from
+  // its checkpoint).
+  remove_partial_result(paths_, job_id);
   auto finished = apply(job_id, [&](const v1::Job& job) -> Result<job_state::Transition> {
     return job_state::worker_ended(job, end, now_timestamp());
   });
@@ -329,9 +334,6 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
     return;
   }
   const v1::Job& job = finished->job;
-  // A worker that crashed leaves its half-written result at once, not at the
-  // next restart (the next attempt writes a new one from its checkpoint).
-  if (job.state() != v1::Job::SUCCEEDED) remove_partial_result(paths_, job_id);
   if (finished->actions.backoff_seconds > 0) {
     std::lock_guard lock(mutex_);
     not_before_[job_id] =

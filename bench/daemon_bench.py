@@ -228,21 +228,64 @@ def bench_rss_jobs(proc, stub, jobs):
             "rss_after_mb": rss_bytes(proc.pid) / 2**20}
 
 
+def bench_readopt(ldemd, tmp, restarts):
+    """SIGKILL of the daemon under two running workers, then a new daemon:
+    the seconds until it listens, and until both jobs' progress moves again
+    (their workers re-adopted, their spools read on)."""
+    data = os.path.join(tmp, "readopt")
+    os.makedirs(data)
+    flags = ["--concurrency", "2", "--worker-threads", "1", "--checkpoint-interval", "-1",
+             "--progress-interval", "0.05"]
+    proc, stub = start_daemon(ldemd, data, flags)
+    ids = [stub.SubmitJob(pb.SubmitJobRequest(scenario=small_scenario(600))).job_id
+           for _ in range(2)]
+
+    def steps():
+        return [stub.GetJob(pb.GetJobRequest(job_id=i)).progress.step for i in ids]
+
+    up, flowing = [], []
+    for _ in range(restarts):
+        while min(steps()) == 0:
+            time.sleep(0.02)
+        before = steps()
+        proc.kill()
+        proc.wait()
+        killed = time.time()
+        proc, stub = start_daemon(ldemd, data, flags)
+        up.append(time.time() - killed)
+        while any(now <= then for now, then in zip(steps(), before)):
+            time.sleep(0.005)
+        flowing.append(time.time() - killed)
+    attempts = [stub.GetJob(pb.GetJobRequest(job_id=i)).attempt for i in ids]
+    for i in ids:
+        stub.CancelJob(pb.CancelJobRequest(job_id=i))
+        wait_done(stub, i)
+    proc.terminate()
+    proc.wait()
+    return {"figure": "readopt", "workers": 2, "restarts": restarts,
+            "attempts_after": attempts,
+            "listening_median_seconds": statistics.median(up),
+            "both_progressing_median_seconds": statistics.median(flowing),
+            "both_progressing_max_seconds": max(flowing)}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("ldemd", help="path of the ldemd binary")
     parser.add_argument("--quick", action="store_true", help="tiny sizes, for a smoke run")
     parser.add_argument("--figures", default="submit,watchers,fetch",
                         help="which figures, comma-separated (default: submit,watchers,fetch; "
-                        "also admission, parallel_submit, rss_jobs)")
+                        "also admission, parallel_submit, rss_jobs, readopt)")
     parser.add_argument("--cells", type=int, default=200, help="admission: cells per axis")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         load_stubs(tmp)
         data = os.path.join(tmp, "data")
         os.makedirs(data)
+        # Workers stop with this daemon: parallel_submit leaves a long job running.
         proc, stub = start_daemon(os.path.abspath(args.ldemd), data,
-                                  ["--worker-threads", "1", "--checkpoint-interval", "-1"])
+                                  ["--worker-threads", "1", "--checkpoint-interval", "-1",
+                                   "--stop-workers-on-shutdown"])
         try:
             figures = args.figures.split(",")
             if "submit" in figures:
@@ -267,6 +310,9 @@ def main():
                 stub.SubmitJob(pb.SubmitJobRequest(scenario=small_scenario(600)))
                 print(json.dumps(bench_parallel_submit(stub, 16, 2 if args.quick else 25)),
                       flush=True)
+            if "readopt" in figures:
+                print(json.dumps(bench_readopt(os.path.abspath(args.ldemd), tmp,
+                                               2 if args.quick else 10)), flush=True)
         finally:
             proc.terminate()
             proc.wait()

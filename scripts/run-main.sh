@@ -12,7 +12,8 @@ bin=build/release
 ldemctl=$bin/client/ldemctl
 mkdir -p results
 data=$(mktemp -d results/ldemd-data.XXXXXX)
-"$bin/server/ldemd" --listen 127.0.0.1:0 --data-dir "$data" --log-level warn &
+# A throwaway daemon: its workers stop with it (the data directory goes too).
+"$bin/server/ldemd" --listen 127.0.0.1:0 --data-dir "$data" --log-level warn --stop-workers-on-shutdown &
 daemon=$!
 stop_daemon() {
   kill -TERM "$daemon" 2>/dev/null && wait "$daemon" 2>/dev/null || true

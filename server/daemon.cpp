@@ -178,11 +178,14 @@ int run_daemon(const v1::DaemonConfig& config) {
       spdlog::error("SIGHUP received: kept the previous tokens: {}", replaced.to_string());
     }
   }
-  spdlog::info("{} received: stopping (running jobs go back to the queue)", ::strsignal(signal));
+  spdlog::info("{} received: stopping ({})", ::strsignal(signal),
+               config.stop_workers_on_shutdown()
+                   ? "running jobs go back to the queue"
+                   : "running workers go on, for the next daemon to re-adopt");
   service.stop_accepting();
   server->GetHealthCheckService()->SetServingStatus(false);
-  // Workers first, while watchers still hear of the re-queue; then open
-  // streams (watchers, fetches) are cancelled after a short grace.
+  // Workers first, while watchers still hear of what becomes of their jobs;
+  // then open streams (watchers, fetches) are cancelled after a short grace.
   scheduler.shutdown();
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   server->Wait();

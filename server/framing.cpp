@@ -41,7 +41,9 @@ bool write_message(int fd, const google::protobuf::MessageLite& message) {
   std::size_t written = 0;
   while (written < frame.size()) {
     // MSG_NOSIGNAL: a peer that died is an error to report, not a SIGPIPE.
-    const ssize_t n = ::send(fd, frame.data() + written, frame.size() - written, MSG_NOSIGNAL);
+    ssize_t n = ::send(fd, frame.data() + written, frame.size() - written, MSG_NOSIGNAL);
+    // A file (the worker's event spool): plain writes; it has no peer to lose.
+    if (n < 0 && errno == ENOTSOCK) n = ::write(fd, frame.data() + written, frame.size() - written);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) return false;
     written += std::size_t(n);
@@ -52,6 +54,7 @@ bool write_message(int fd, const google::protobuf::MessageLite& message) {
 bool MessageReader::fill() {
   if (start_ > 0 && start_ >= buffer_.size() / 2) {
     buffer_.erase(0, start_);
+    erased_ += start_;
     start_ = 0;
   }
   char chunk[65536];
@@ -71,23 +74,36 @@ bool MessageReader::has_buffered_message() const {
   return header && header->second > 0 && rest.size() - header->second >= header->first;
 }
 
+MessageReader::Frame MessageReader::next_frame(google::protobuf::MessageLite& message) {
+  const std::string_view rest = std::string_view(buffer_).substr(start_);
+  const auto header = decode_varint(rest);
+  if (!header) return Frame::Partial;
+  const auto [size, header_bytes] = *header;
+  if (header_bytes == 0 || size > kMaxFrameBytes) return Frame::Bad;
+  if (rest.size() - header_bytes < size) return Frame::Partial;
+  const bool parsed = message.ParseFromArray(rest.data() + header_bytes, int(size));
+  start_ += header_bytes + size;
+  return parsed ? Frame::Whole : Frame::Bad;
+}
+
 MessageReader::Result MessageReader::read(google::protobuf::MessageLite& message) {
   for (;;) {
-    const std::string_view rest = std::string_view(buffer_).substr(start_);
-    const auto header = decode_varint(rest);
-    if (header) {
-      const auto [size, header_bytes] = *header;
-      if (header_bytes == 0 || size > kMaxFrameBytes) return Result::Error;
-      if (rest.size() - header_bytes >= size) {
-        const bool parsed = message.ParseFromArray(rest.data() + header_bytes, int(size));
-        start_ += header_bytes + size;
-        return parsed ? Result::Message : Result::Error;
-      }
-    }
+    const Frame frame = next_frame(message);
+    if (frame == Frame::Whole) return Result::Message;
+    if (frame == Frame::Bad) return Result::Error;
     if (!fill()) {
       const bool clean = !error_ && start_ == buffer_.size();
       return clean ? Result::EndOfStream : Result::Error;
     }
+  }
+}
+
+MessageReader::Result MessageReader::read_available(google::protobuf::MessageLite& message) {
+  for (;;) {
+    const Frame frame = next_frame(message);
+    if (frame == Frame::Whole) return Result::Message;
+    if (frame == Frame::Bad) return Result::Error;
+    if (!fill()) return error_ ? Result::Error : Result::NotYet;
   }
 }
 

@@ -142,10 +142,13 @@ Transition progress(const v1::Job& job, const std::optional<v1::Progress>& progr
 Transition worker_ended(const v1::Job& job, const WorkerEnd& end_of_worker, const Timestamp& now) {
   if (job.state() != v1::Job::RUNNING) return Transition{job, {}, {}};  // deleted or settled
   Transition t = from(job, now);
+  t.job.clear_worker();
   const auto& outcome = end_of_worker.outcome;
   const std::uint32_t crashes = job.worker_crashes() + 1;
   if (end_of_worker.daemon_stopping && !job.cancel_requested()) {
     interrupted(t, end_of_worker.policy.max_attempts, "the daemon is shutting down", now);
+  } else if (!end_of_worker.interruption.empty() && !outcome && !job.cancel_requested()) {
+    interrupted(t, end_of_worker.policy.max_attempts, end_of_worker.interruption, now);
   } else if (!outcome && !job.cancel_requested() &&
              crashes < end_of_worker.policy.max_worker_crashes) {
     const double backoff =
@@ -200,6 +203,7 @@ Result<Transition> cancel(const v1::Job& job, const Timestamp& now) {
 Transition recover(const v1::Job& job, std::uint32_t max_attempts, const Timestamp& now) {
   Transition t = from(job, now);
   t.job.set_cancel_requested(false);
+  t.job.clear_worker();
   interrupted(t, max_attempts, "the daemon stopped during attempt " + std::to_string(job.attempt()),
               now);
   return t;

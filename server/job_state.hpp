@@ -7,7 +7,8 @@
 // carries out the actions.
 //
 //   QUEUED --start--> RUNNING --worker exit--> SUCCEEDED | FAILED | CANCELLED
-//     |                 |  \--daemon stopping / restarted--> QUEUED (attempt kept)
+//     |                 |  (a daemon restart leaves it RUNNING: the worker is re-adopted)
+//     |                 |  \--daemon stopping its workers / machine restarted--> QUEUED
 //     |                 |  \--worker crash (< max_worker_crashes)--> QUEUED (backoff)
 //     \--cancel--> CANCELLED   \--cancel--> (cancel_requested; CANCELLED at exit)
 #pragma once
@@ -73,13 +74,17 @@ struct WorkerEnd {
   v1::Failure result_failure;
   WorkerExit exit;
   std::uint64_t memory_limit_bytes = 0;  // the worker's limit, for a crash's message
-  bool daemon_stopping = false;          // the daemon is shutting down
+  bool daemon_stopping = false;          // the daemon is shutting down and stopped it
+  // Not the job's fault, when it left no outcome: the machine restarted
+  // under it, or the daemon died before the worker got its job. Empty: none.
+  std::string interruption;
   RetryPolicy policy;
 };
 
-/// RUNNING -> terminal, or back to QUEUED: when the daemon is stopping and the
-/// job was not cancelled (TOO_MANY_ATTEMPTS instead after max_attempts such
-/// stops in a row without a new checkpoint), or when its worker crashed
+/// RUNNING -> terminal, or back to QUEUED: when the daemon stopped it at
+/// shutdown, or the machine restarted under it, and the job was not cancelled
+/// (TOO_MANY_ATTEMPTS instead after max_attempts such stops in a row without a
+/// new checkpoint), or when its worker crashed
 /// before max_worker_crashes (with a backoff of crash_backoff_seconds x 2^(n-1)
 /// after the n-th). A job no longer RUNNING (deleted, settled) is left as it
 /// is, with no events.
@@ -90,8 +95,8 @@ Transition worker_ended(const v1::Job& job, const WorkerEnd& end, const Timestam
 /// kFailedPrecondition.
 Result<Transition> cancel(const v1::Job& job, const Timestamp& now);
 
-/// A job found RUNNING when the daemon starts (the daemon died or stopped
-/// while it ran): back to QUEUED, or FAILED with TOO_MANY_ATTEMPTS once the
+/// A job found RUNNING when the daemon starts whose worker cannot be
+/// re-adopted (no record or spool of it): back to QUEUED, or FAILED with TOO_MANY_ATTEMPTS once the
 /// daemon has stopped `max_attempts` times in a row while the job ran without
 /// writing a new checkpoint (a job that checkpoints survives any number).
 Transition recover(const v1::Job& job, std::uint32_t max_attempts, const Timestamp& now);

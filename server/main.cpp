@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   double crash_backoff = 0;
   std::uint64_t max_nodes = 0, max_memory = 0, max_result = 0, worker_memory = 0,
                 retention_bytes = 0;
-  bool insecure_anonymous = false, insecure_plaintext_tokens = false;
+  bool insecure_anonymous = false, insecure_plaintext_tokens = false, stop_workers = false;
   double checkpoint_interval = 0, progress_interval = 0, retention_days = 0;
   app.add_option("-c,--config", config_file, "DaemonConfig file (protobuf text format)");
   app.add_option("--listen", listen, "host:port to serve gRPC on [127.0.0.1:50551]");
@@ -72,18 +72,21 @@ int main(int argc, char** argv) {
                "Serve TLS without tokens on a non-loopback address (anonymous full access)");
   app.add_flag("--insecure-allow-plaintext-tokens", insecure_plaintext_tokens,
                "Take bearer tokens without TLS on a non-loopback address (cleartext)");
+  app.add_flag("--stop-workers-on-shutdown", stop_workers,
+               "Stop running workers at shutdown (re-queued) instead of re-adopting them");
   app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
 
-  int worker_fd = -1;
+  int worker_fd = -1, events_fd = -1;
   auto* worker = app.add_subcommand("worker", "Run one job for the daemon (internal)");
-  worker->add_option("--fd", worker_fd, "The socket to the daemon")->required();
+  worker->add_option("--fd", worker_fd, "The socket the daemon sends the job on")->required();
+  worker->add_option("--events-fd", events_fd, "The job's event spool file")->required();
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (worker->parsed()) return worker_main(worker_fd);
+  if (worker->parsed()) return worker_main(worker_fd, events_fd);
 
   flags.set_listen_address(listen);
   flags.set_data_dir(data_dir);
@@ -109,6 +112,7 @@ int main(int argc, char** argv) {
   flags.set_metrics_port(metrics_port);
   flags.set_insecure_allow_anonymous(insecure_anonymous);
   flags.set_insecure_allow_plaintext_tokens(insecure_plaintext_tokens);
+  flags.set_stop_workers_on_shutdown(stop_workers);
 
   ldem::v1::DaemonConfig config;
   if (!config_file.empty()) {

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <set>
 
 #include "common/sha256.hpp"
 #include "job_state.hpp"
@@ -96,7 +97,23 @@ Status Scheduler::recover() {
   auto running = store_.in_state(v1::Job::RUNNING);
   if (!running.ok()) return running.status();
   const std::uint32_t max_attempts = config_.max_attempts();
+  std::set<std::string> adopted;
   for (const v1::Job& interrupted : running.value()) {
+    const std::string& id = interrupted.job_id();
+    if (interrupted.has_worker()) {
+      auto worker = WorkerProcess::adopt(interrupted.worker(), paths_.events_spool(id),
+                                         paths_.worker_log(id));
+      if (worker.ok()) {
+        spdlog::info("job {}: re-adopted its worker (pid {}, {}), events from byte {}", id,
+                     interrupted.worker().pid(),
+                     worker.value()->alive_at_start() ? "running" : "ended meanwhile",
+                     interrupted.worker().events_offset());
+        watch_worker(id, interrupted.attempt(), std::move(worker).value());
+        adopted.insert(id);
+        continue;
+      }
+      spdlog::warn("job {}: cannot re-adopt its worker: {}", id, worker.status().message());
+    }
     auto recovered = apply(interrupted.job_id(), [&](const v1::Job& job) {
       return job_state::recover(job, max_attempts, now_timestamp());
     });
@@ -106,12 +123,23 @@ Status Scheduler::recover() {
     if (recovered->actions.remove_checkpoint) remove_checkpoint(paths_, interrupted.job_id());
   }
   // A result is complete only under its final name; a `.partial` file is what
-  // a worker left when it was killed.
+  // a worker left when it was killed (or what an adopted one is writing).
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(paths_.results, ec)) {
-    if (entry.path().extension() == ".partial") remove_quietly(entry.path());
+    const std::string job_id = entry.path().stem().stem().string();  // <id>.h5.partial
+    if (entry.path().extension() == ".partial" && !adopted.contains(job_id)) {
+      remove_quietly(entry.path());
+    }
   }
   return {};
+}
+
+void Scheduler::watch_worker(const std::string& job_id, int attempt,
+                             std::unique_ptr<WorkerProcess> worker) {
+  std::lock_guard lock(mutex_);
+  Running& r = running_[job_id];
+  r.worker = std::move(worker);
+  r.thread = std::thread(&Scheduler::supervise, this, job_id, attempt, std::ref(*r.worker));
 }
 
 void Scheduler::start() { thread_ = std::thread(&Scheduler::loop, this); }
@@ -185,8 +213,8 @@ bool Scheduler::start_next() {
 
   auto worker =
       scenario
-          ? WorkerProcess::spawn(worker_binary_, start, config_.worker_memory_limit_bytes(),
-                                 paths_.worker_log(id))
+          ? WorkerProcess::spawn(worker_binary_, config_.worker_memory_limit_bytes(),
+                                 paths_.events_spool(id), paths_.worker_log(id))
           : Result<std::unique_ptr<WorkerProcess>>(Status(StatusCode::kDataLoss,
                                                           "the job's scenario is missing from the "
                                                           "database",
@@ -198,6 +226,7 @@ bool Scheduler::start_next() {
     t = std::move(failed);
     spdlog::error("job {}: QUEUED -> FAILED: {}", id, t.job.failure().message());
   } else {
+    *t.job.mutable_worker() = worker.value()->record();
     spdlog::info("job {}: QUEUED -> RUNNING ({}, worker pid {})", id, message,
                  worker.value()->pid());
   }
@@ -207,10 +236,12 @@ bool Scheduler::start_next() {
     return false;
   }
   if (worker.ok()) {
-    std::lock_guard lock(mutex_);
-    Running& r = running_[id];
-    r.worker = std::move(worker).value();
-    r.thread = std::thread(&Scheduler::supervise, this, id, t.job.attempt(), std::ref(*r.worker));
+    // The job goes to the worker only once its record names the worker: a
+    // daemon that dies before this line leaves a worker that exits at once.
+    if (Status sent = worker.value()->send_start(start); !sent.ok()) {
+      spdlog::error("job {}: {}", id, sent.message());  // it ends without an outcome: a crash
+    }
+    watch_worker(id, t.job.attempt(), std::move(worker).value());
   }
   return true;
 }
@@ -221,17 +252,18 @@ void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker
   std::optional<v1::Progress> progress;
   std::optional<std::uint64_t> checkpoint_step;
   std::uint64_t last_step = 0;
+  const std::uint64_t first_offset = worker.record().events_offset();
   auto flush = [&] {
     if (batch.empty() && !progress && !checkpoint_step) return;
-    Status stored;
-    if (progress || checkpoint_step) {
-      stored = apply(job_id, [&](const v1::Job& job) -> Result<job_state::Transition> {
-                 return job_state::progress(job, progress, checkpoint_step, std::move(batch),
-                                            now_timestamp());
-               }).status();
-    } else {
-      stored = log_.publish(job_id, std::move(batch)).status();
-    }
+    // The spool offset goes with the events, in one transaction: a daemon
+    // that re-adopts the worker reads on from there, nothing twice or lost.
+    const std::uint64_t offset = worker.record().events_offset();
+    Status stored = apply(job_id, [&](const v1::Job& job) -> Result<job_state::Transition> {
+                      auto t = job_state::progress(job, progress, checkpoint_step, std::move(batch),
+                                                   now_timestamp());
+                      if (t.job.has_worker()) t.job.mutable_worker()->set_events_offset(offset);
+                      return t;
+                    }).status();
     if (!stored.ok()) spdlog::error("job {}: cannot store events: {}", job_id, stored.to_string());
     if (progress) {
       std::lock_guard lock(mutex_);
@@ -275,8 +307,23 @@ void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker
     if (outcome || batch.size() >= kMaxBatch || !worker.has_event_ready()) flush();
   }
   flush();
-  const WorkerExit exit = worker.wait();
-  finish(job_id, outcome, exit);
+  if (worker.detached()) {
+    spdlog::info("job {}: left running in worker pid {} for the next daemon", job_id, worker.pid());
+  } else {
+    const WorkerExit exit = worker.wait();
+    // A worker that had ended without a word when this daemon adopted it
+    // may never have got its job (the daemon died between recording it and
+    // sending it). Like a reboot, that is not counted as the job's own crash
+    // (should it have crashed, max_attempts still bounds the retries).
+    std::string interruption;
+    if (!worker.from_this_boot()) {
+      interruption = "the machine restarted during attempt " + std::to_string(attempt);
+    } else if (worker.adopted() && !worker.alive_at_start() && first_offset == 0 &&
+               worker.record().events_offset() == 0) {
+      interruption = "the daemon stopped as it started attempt " + std::to_string(attempt);
+    }
+    finish(job_id, outcome, exit, std::move(interruption));
+  }
   {
     std::lock_guard lock(mutex_);
     running_[job_id].finished = true;
@@ -285,7 +332,7 @@ void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker
 }
 
 void Scheduler::finish(const std::string& job_id, const std::optional<v1::WorkerOutcome>& outcome,
-                       const WorkerExit& exit) {
+                       const WorkerExit& exit, std::string interruption) {
   bool stopping;
   {
     std::lock_guard lock(mutex_);
@@ -316,7 +363,8 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
                            result_failure,
                            exit,
                            config_.worker_memory_limit_bytes(),
-                           stopping,
+                           stopping && config_.stop_workers_on_shutdown(),
+                           std::move(interruption),
                            {config_.max_attempts(), config_.max_worker_crashes(),
                             config_.worker_crash_backoff_seconds()}};
   // A worker that ended without renaming its result leaves its half-written
@@ -327,13 +375,15 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
   auto finished = apply(job_id, [&](const v1::Job& job) -> Result<job_state::Transition> {
     return job_state::worker_ended(job, end, now_timestamp());
   });
-  remove_quietly(paths_.worker_log(job_id));
   if (!finished.ok()) {
     spdlog::warn("job {}: worker ended ({}), job not updated: {}", job_id, exit.describe(),
                  finished.status().message());
     return;
   }
   const v1::Job& job = finished->job;
+  // The job is no longer RUNNING: nobody reads the spool again.
+  remove_quietly(paths_.events_spool(job_id));
+  remove_quietly(paths_.worker_log(job_id));
   if (finished->actions.backoff_seconds > 0) {
     std::lock_guard lock(mutex_);
     not_before_[job_id] =
@@ -412,8 +462,12 @@ void Scheduler::shutdown() {
     wake_ = true;
     for (auto& [id, r] : running_) {
       if (r.finished) continue;
-      r.signalled_at = Clock::now();
-      r.worker->signal(SIGTERM);
+      if (config_.stop_workers_on_shutdown()) {
+        r.signalled_at = Clock::now();
+        r.worker->signal(SIGTERM);
+      } else {
+        r.worker->detach();
+      }
     }
   }
   changed_.notify_all();

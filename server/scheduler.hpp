@@ -37,6 +37,10 @@ struct JobPaths {
   std::filesystem::path worker_log(const std::string& job_id) const {
     return checkpoints / (job_id + ".worker.log");
   }
+  /// The running worker's events, appended by it and tailed by the daemon.
+  std::filesystem::path events_spool(const std::string& job_id) const {
+    return checkpoints / (job_id + ".events");
+  }
 };
 
 class Scheduler {
@@ -48,9 +52,11 @@ class Scheduler {
             JobStore& store, EventLog& log, Metrics& metrics);
   ~Scheduler();
 
-  /// Before start(): jobs left RUNNING by a daemon that died are re-queued
-  /// (or FAILED with TOO_MANY_ATTEMPTS after max_attempts starts), and
-  /// half-written result files are removed.
+  /// Before start(): the workers of jobs left RUNNING by a previous daemon
+  /// are re-adopted (one that ended meanwhile is read to its end: its outcome,
+  /// or a crash); a RUNNING job without a worker record is re-queued (or
+  /// FAILED with TOO_MANY_ATTEMPTS after max_attempts starts). Half-written
+  /// result files of jobs not running are removed.
   Status recover();
   /// Starts the scheduling thread.
   void start();
@@ -73,9 +79,11 @@ class Scheduler {
   /// events and its files.
   Status remove(const std::string& job_id);
 
-  /// Graceful stop: running workers are told to stop and their jobs go back
-  /// to QUEUED (resuming later from their checkpoints); returns once every
-  /// worker has exited (killed after shutdown_grace_seconds).
+  /// Graceful stop: what running workers have reported is stored, and they
+  /// are left running for the next daemon to re-adopt; with
+  /// stop_workers_on_shutdown they are told to stop instead and their jobs go
+  /// back to QUEUED (resuming later from their checkpoints), and this returns
+  /// once every worker has exited (killed after shutdown_grace_seconds).
   void shutdown();
 
  private:
@@ -89,9 +97,11 @@ class Scheduler {
 
   void loop();
   bool start_next();  // true when a job was started
+  // Runs supervise() for `worker` (job_mutex_ or no other thread running).
+  void watch_worker(const std::string& job_id, int attempt, std::unique_ptr<WorkerProcess> worker);
   void supervise(std::string job_id, int attempt, WorkerProcess& worker);
   void finish(const std::string& job_id, const std::optional<v1::WorkerOutcome>& outcome,
-              const WorkerExit& exit);
+              const WorkerExit& exit, std::string interruption);
   // Publishes `t`'s events with its job record (job_mutex_ held by the caller).
   Result<v1::Job> store(const std::string& job_id, job_state::Transition& t);
   void refresh_metrics();

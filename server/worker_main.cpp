@@ -4,7 +4,6 @@
 #include <omp.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
-#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -21,11 +20,11 @@
 namespace ldem::server {
 namespace {
 
-// Forwards the run's callbacks to the daemon. A write that fails means the
-// daemon is gone: the run is stopped, nobody would see its result.
-class SocketObserver final : public RunObserver {
+// Appends the run's callbacks to the event spool. A write that fails (the
+// disk is full) stops the run: nobody would learn its outcome.
+class SpoolObserver final : public RunObserver {
  public:
-  SocketObserver(int fd, std::stop_source& stop) : fd_(fd), stop_(stop) {}
+  SpoolObserver(int fd, std::stop_source& stop) : fd_(fd), stop_(stop) {}
 
   void on_progress(const Progress& progress) override {
     v1::WorkerEvent event;
@@ -77,7 +76,7 @@ v1::WorkerOutcome run_job(const v1::WorkerStart& start, int fd, std::stop_source
   request.checkpoint.path = start.checkpoint_path();
   request.checkpoint.interval_seconds = start.checkpoint_interval_seconds();
   request.resume_from = start.resume_from();
-  SocketObserver observer(fd, stop);
+  SpoolObserver observer(fd, stop);
   Result<RunOutcome> ran = run(request, observer, stop.get_token());
   // A checkpoint this build cannot use (another ldem version wrote it, say)
   // costs the work it held, not the job.
@@ -104,12 +103,10 @@ v1::WorkerOutcome run_job(const v1::WorkerStart& start, int fd, std::stop_source
 
 }  // namespace
 
-int worker_main(int fd) {
-  // Die with the daemon: an orphaned worker would only burn CPU on a result
-  // nobody collects (the daemon re-runs the job from its checkpoint).
-  // (Should the daemon die before this line, the start message never comes.)
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-
+int worker_main(int start_fd, int events_fd) {
+  // No parent-death signal: a worker outlives its daemon, whose successor
+  // re-adopts it. A daemon that dies before sending the start message (it
+  // sends it once the job's record names this process) ends it here.
   // SIGTERM is the cancel request: taken synchronously by one thread that
   // asks the run to stop; the run checks between steps.
   sigset_t term;
@@ -123,15 +120,16 @@ int worker_main(int fd) {
   }).detach();
 
   v1::WorkerStart start;
-  MessageReader reader(fd);
+  MessageReader reader(start_fd);
   if (reader.read(start) != MessageReader::Result::Message) {
     spdlog::error("worker: no start message from the daemon");
     return 1;
   }
+  ::close(start_fd);
   spdlog::set_level(spdlog::level::warn);
   v1::WorkerEvent last;
   try {
-    *last.mutable_outcome() = run_job(start, fd, stop);
+    *last.mutable_outcome() = run_job(start, events_fd, stop);
   } catch (const std::bad_alloc&) {
     // Under the daemon's RLIMIT_AS an allocation that does not fit throws.
     rlimit limit{};
@@ -144,7 +142,7 @@ int worker_main(int fd) {
         "OUT_OF_MEMORY", "out of memory: the run needs more than the worker's limit of " +
                              limit_text + " (`ldemctl validate` prints the estimate)");
   }
-  return write_message(fd, last) ? 0 : 1;
+  return write_message(events_fd, last) ? 0 : 1;
 }
 
 }  // namespace ldem::server

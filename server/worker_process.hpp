@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
-// One worker process as the daemon sees it: spawned with the job's
-// WorkerStart, read for WorkerEvents, signalled to cancel, reaped.
+// One worker process as the daemon sees it: spawned (or, after a restart of
+// the daemon, re-adopted) with the job's WorkerStart, its event spool tailed
+// for WorkerEvents, signalled to cancel, waited for.
 #pragma once
 
 #include <sys/types.h>
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -14,51 +16,95 @@
 
 #include "common/status.hpp"
 #include "framing.hpp"
+#include "ldem/v1/service.pb.h"
 #include "ldem/v1/worker.pb.h"
 
 namespace ldem::server {
 
 /// How a worker process ended.
 struct WorkerExit {
-  int exit_code = -1;            // when it exited
-  int signal = 0;                // when a signal ended it
+  int exit_code = -1;  // when it exited
+  int signal = 0;      // when a signal ended it
+  // False for a re-adopted worker: only a parent learns how a process ended.
+  bool status_known = true;
   std::string describe() const;  // "exited with code 1", "killed by signal 9 (Killed)"
   std::string stderr_tail;       // the last lines the worker wrote to stderr
 };
 
 class WorkerProcess {
  public:
-  /// Starts `binary worker --fd 3` in its own process group with a socket on
-  /// fd 3 and its stderr in `stderr_path`, limits its address space to
-  /// `memory_limit_bytes` (0: no limit) and sends `start`.
+  /// Starts `binary worker --fd 3 --events-fd 4` in a session of its own
+  /// (it outlives the daemon), with a socket on fd 3, the event spool
+  /// `spool_path` (truncated) on fd 4 and its stderr in `stderr_path`, and
+  /// limits its address space to `memory_limit_bytes` (0: no limit). The job
+  /// reaches it with send_start().
   static Result<std::unique_ptr<WorkerProcess>> spawn(const std::filesystem::path& binary,
-                                                      const v1::WorkerStart& start,
                                                       std::uint64_t memory_limit_bytes,
+                                                      const std::filesystem::path& spool_path,
+                                                      const std::filesystem::path& stderr_path);
+  /// The worker a previous daemon started, as `record` names it, read from
+  /// its spool at `record.events_offset()`. A worker that has ended (or a pid
+  /// now held by another process) is adopted as ended: its spool is read to
+  /// the end. Fails only when the spool cannot be opened.
+  static Result<std::unique_ptr<WorkerProcess>> adopt(const v1::WorkerRecord& record,
+                                                      const std::filesystem::path& spool_path,
                                                       const std::filesystem::path& stderr_path);
   ~WorkerProcess();
   WorkerProcess(const WorkerProcess&) = delete;
   WorkerProcess& operator=(const WorkerProcess&) = delete;
 
+  /// Sends the job and closes the socket; the worker waits for it, and exits
+  /// without it if the daemon dies first.
+  Status send_start(const v1::WorkerStart& start);
+  /// What a restarted daemon needs to find this process again; its
+  /// events_offset is the spool offset read so far.
+  v1::WorkerRecord record() const;
   pid_t pid() const { return pid_; }
-  /// Blocks for the next event; none once the worker closed its end (it
-  /// exited, or died) or sent bytes that do not parse.
+  /// True when the process was running when adopted (or was spawned).
+  bool alive_at_start() const { return pidfd_ >= 0; }
+  /// True when a previous daemon started it.
+  bool adopted() const { return !child_; }
+  /// False for a worker recorded before the machine last booted.
+  bool from_this_boot() const;
+
+  /// Blocks for the next event in the spool; none once the worker has ended
+  /// and its spool is read (a torn last frame is dropped), the spool holds
+  /// bytes that do not parse, or detach() was called.
   std::optional<v1::WorkerEvent> next_event();
-  /// True when next_event() has one ready without blocking.
-  bool has_event_ready();
+  /// True when next_event() has one ready without waiting.
+  bool has_event_ready() const { return reader_.has_buffered_message(); }
   /// Sends `signal` to the worker (SIGTERM: cancel; SIGKILL: stop now). Safe
-  /// from any thread until wait() has returned.
+  /// from any thread; never reaches a process that reused the pid.
   void signal(int signal);
-  /// Reaps the worker, blocking until it exits.
+  /// Stops reading and leaves the process running (the daemon is exiting);
+  /// next_event() returns none soon after, and the destructor leaves it be.
+  void detach() { detached_ = true; }
+  bool detached() const { return detached_; }
+  /// Waits until the worker has ended and, when it is this daemon's child,
+  /// reaps it.
   WorkerExit wait();
 
  private:
-  WorkerProcess(pid_t pid, int fd, std::filesystem::path stderr_path)
-      : pid_(pid), fd_(fd), reader_(fd), stderr_path_(std::move(stderr_path)) {}
+  WorkerProcess(pid_t pid, int pidfd, bool child, int spool_fd, std::uint64_t offset,
+                std::filesystem::path stderr_path)
+      : pid_(pid),
+        pidfd_(pidfd),
+        child_(child),
+        spool_fd_(spool_fd),
+        reader_(spool_fd, offset),
+        stderr_path_(std::move(stderr_path)) {}
   pid_t pid_;
-  int fd_;
+  int pidfd_;   // -1: ended before it was adopted
+  bool child_;  // spawned by this daemon (it can be reaped and its exit read)
+  int spool_fd_;
+  int start_fd_ = -1;  // the socket the job goes over, until send_start()
   MessageReader reader_;
   std::filesystem::path stderr_path_;
-  std::mutex mutex_;  // reaped_: no signal may reach a pid the system reused
+  std::uint64_t start_ticks_ = 0;
+  std::string boot_id_;
+  std::atomic<bool> detached_{false};
+  bool ended_ = false;  // the process has ended: what the spool holds is all
+  std::mutex mutex_;    // reaped_
   bool reaped_ = false;
 };
 

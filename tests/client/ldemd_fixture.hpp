@@ -111,7 +111,10 @@ class Ldemd {
       : data_dir_(std::move(data_dir)),
         port_(free_loopback_port()),
         flags_(std::move(extra_flags)) {}
-  ~Ldemd() { stop(); }
+  ~Ldemd() {
+    stop();
+    kill_workers();
+  }
 
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   const fs::path& data_dir() const { return data_dir_; }
@@ -164,6 +167,19 @@ class Ldemd {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     pid_ = -1;
+  }
+
+  /// Workers outlive their daemon (the next one re-adopts them): those whose
+  /// event spool, fd 4, lies in this data directory are killed.
+  void kill_workers() const {
+    const std::string prefix = fs::weakly_canonical(data_dir_).string() + "/";
+    for (const auto& entry : fs::directory_iterator("/proc")) {
+      const std::string name = entry.path().filename();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      std::error_code ec;
+      const fs::path spool = fs::read_symlink(entry.path() / "fd" / "4", ec);
+      if (!ec && spool.string().rfind(prefix, 0) == 0) ::kill(pid_t(std::stol(name)), SIGKILL);
+    }
   }
 
   std::string log() const {

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // `ldemctl watch` across a daemon restart: the daemon is stopped while a job
-// runs and started again on the same address; the watch reconnects by itself
-// with from_sequence, loses and repeats no event, and reports the job's end.
+// runs (its worker runs on) and started again on the same address; the watch
+// reconnects by itself with from_sequence, loses and repeats no event, and
+// reports the job's end.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -72,7 +73,7 @@ class WatchReconnect : public ldem::testing::RemoteCliTest {
     EXPECT_NE(err.find("connection lost"), std::string::npos) << err;
     EXPECT_NE(err.find("reconnected; resuming at event"), std::string::npos) << err;
 
-    // Every event once, in order, with the job's restart and its end.
+    // Every event once, in order, through to the job's end.
     const auto lines = lines_of(read("watch.out"));
     ASSERT_FALSE(lines.empty());
     int max_attempt = 0;
@@ -81,7 +82,7 @@ class WatchReconnect : public ldem::testing::RemoteCliTest {
       ASSERT_EQ(field(event, "sequence").string_value(), std::to_string(i + 1)) << lines[i];
       max_attempt = std::max(max_attempt, int(field(event, "attempt").number_value()));
     }
-    EXPECT_EQ(max_attempt, 2);
+    EXPECT_EQ(max_attempt, 1);  // the worker ran on through the restart and was re-adopted
     const auto last = parse_json(lines.back());
     EXPECT_EQ(field(field(last, "outcome"), "state").string_value(), "SUCCEEDED") << lines.back();
 

@@ -5,6 +5,7 @@ real ldemd on a loopback port in a temporary data directory, a TCP proxy in
 front of it whose connections a test can cut, a self-signed certificate, and
 small scenarios."""
 import os
+import signal
 import shutil
 import socket
 import subprocess
@@ -94,7 +95,7 @@ class Daemon:
 
     def _terminate(self):
         if self.process.poll() is None:
-            self.process.terminate()  # graceful: running jobs checkpoint and go back to QUEUED
+            self.process.terminate()  # graceful: running workers go on, to be re-adopted
             try:
                 self.process.wait(timeout=30)
             except subprocess.TimeoutExpired:
@@ -107,8 +108,27 @@ class Daemon:
         if self._start(self.address) != self.port:
             raise RuntimeError("ldemd came back on another port")
 
+    def workers(self) -> list:
+        """The worker processes of this daemon's data directory (they outlive
+        the daemon): those whose event spool, fd 4, lies in it."""
+        pids = []
+        for entry in os.listdir("/proc"):
+            if not entry.isdigit():
+                continue
+            try:
+                if os.readlink(f"/proc/{entry}/fd/4").startswith(self.data_dir + "/"):
+                    pids.append(int(entry))
+            except OSError:
+                pass
+        return pids
+
     def stop(self):
         self._terminate()
+        for pid in self.workers():
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
         self.log.close()
         shutil.rmtree(self.dir, ignore_errors=True)
 

@@ -287,7 +287,6 @@ class JobsTest(DaemonTestCase):
 
 
 class RestartTest(DaemonTestCase):
-    # Checkpoints often, so that the restarted attempt resumes from one.
     daemon_flags = ("--checkpoint-interval", "0.2")
 
     def test_watch_and_wait_go_on_across_a_daemon_restart(self):
@@ -305,11 +304,10 @@ class RestartTest(DaemonTestCase):
                 states.append(("restart", 0))
         self.assertEqual(sequences, list(range(1, len(sequences) + 1)))
         self.assertGreaterEqual(watch.reconnects, 1)
-        # Re-queued by the shutdown, then run again as attempt 2.
-        self.assertEqual(states[:3], [("QUEUED", 0), ("RUNNING", 1), ("restart", 0)])
-        self.assertIn(("QUEUED", 1), states[3:])
-        self.assertEqual(states[-2:], [("RUNNING", 2), ("SUCCEEDED", 2)])
-        self.assertEqual(job.wait().attempt, 2)
+        # The worker ran on through the restart and was re-adopted: one attempt.
+        self.assertEqual(states, [("QUEUED", 0), ("RUNNING", 1), ("restart", 0),
+                                  ("SUCCEEDED", 1)])
+        self.assertEqual(job.wait().attempt, 1)
 
 
 class LimitsTest(DaemonTestCase):

@@ -1,92 +1,186 @@
 // SPDX-License-Identifier: Apache-2.0
-// Crash safety: ldemd killed with SIGKILL while jobs are queued and running,
-// then restarted, keeps every job; the interrupted one resumes from its
-// checkpoint and its result is bitwise the same as an uninterrupted run's.
-// A graceful SIGTERM re-queues running jobs and exits cleanly.
+// Restarts that do not cost jobs: ldemd killed with SIGKILL or stopped with
+// SIGTERM while jobs run leaves their workers running; the restarted daemon
+// re-adopts them and they finish their attempt, with every event once and a
+// result bitwise the same as an uninterrupted run's. A worker that ended
+// while no daemon watched has its outcome taken, or counts as a crash and
+// resumes from its checkpoint. With stop_workers_on_shutdown a SIGTERM
+// re-queues the running jobs instead.
 #include "daemon_harness.hpp"
 
 namespace ldem::testing {
 namespace {
 
-TEST(CrashRecovery, AfterSigkillEveryJobIsThereAndTheInterruptedOneResumesToTheSameResult) {
-  Daemon daemon({"--concurrency", "1", "--checkpoint-interval", "0.2"});
+// The job's whole event log: sequences 1, 2, ... without gaps, after the
+// submit all in attempt 1, progress steps rising (nothing read twice from a
+// spool), and no re-queue.
+void expect_one_unbroken_attempt(v1::JobService::Stub& stub, const std::string& job_id) {
+  const Watched w = watch(stub, job_id);
+  ASSERT_TRUE(w.status.ok()) << w.status.error_code() << " " << w.status.error_message();
+  ASSERT_FALSE(w.events.empty());
+  EXPECT_EQ(w.events.front().state_change().state(), v1::Job::QUEUED);  // submitted
+  std::uint64_t last_step = 0;
+  for (std::size_t i = 1; i < w.events.size(); ++i) {
+    const v1::JobEvent& e = w.events[i];
+    EXPECT_EQ(e.sequence(), i + 1);
+    EXPECT_EQ(e.attempt(), 1) << "event " << e.sequence();
+    if (e.has_progress()) {
+      EXPECT_GT(e.progress().step(), last_step) << "event " << e.sequence() << " repeats a step";
+      last_step = e.progress().step();
+    }
+    if (e.has_state_change()) {
+      EXPECT_NE(e.state_change().state(), v1::Job::QUEUED) << e.state_change().message();
+    }
+  }
+  EXPECT_TRUE(w.events.back().has_outcome());
+}
+
+void expect_no_leftovers(const Daemon& daemon) {
+  for (const char* dir : {"results", "checkpoints"}) {
+    for (const auto& entry : fs::directory_iterator(daemon.data_dir() / dir)) {
+      EXPECT_NE(entry.path().extension(), ".partial") << entry.path();
+      EXPECT_NE(entry.path().extension(), ".events") << entry.path();
+      EXPECT_NE(entry.path().extension(), ".ckpt") << entry.path();
+    }
+  }
+}
+
+TEST(CrashRecovery, AfterSigkillTheRunningWorkersAreReadoptedAndFinishToTheSameResult) {
+  Daemon daemon({"--concurrency", "2", "--checkpoint-interval", "0.2"});
   auto stub = daemon.stub();
   const v1::Scenario long_one = long_scenario(3);
-  const v1::Job running = submit(*stub, long_one);
+  const v1::Job first = submit(*stub, long_one);
+  const v1::Job second = submit(*stub, long_one);
   const v1::Job queued = submit(*stub, small_scenario());
-  wait_for_state(*stub, running.job_id(), v1::Job::RUNNING);
-  const std::uint64_t checkpoint_step = wait_for_checkpoint(*stub, running.job_id());
-  ASSERT_GT(checkpoint_step, 0u);
+  wait_for_step(*stub, first.job_id(), 5);
+  wait_for_step(*stub, second.job_id(), 5);
+  const auto before = get_job(*stub, first.job_id());
+  ASSERT_TRUE(before && before->has_worker());
 
   EXPECT_EQ(daemon.stop(SIGKILL), 128 + SIGKILL);
+  EXPECT_EQ(orphaned_workers().size(), 2u) << "the workers died with their daemon";
   daemon.start();
   stub = daemon.stub();
+  EXPECT_NE(daemon.log_text().find("re-adopted its worker (pid " +
+                                   std::to_string(before->worker().pid()) + ", running)"),
+            std::string::npos)
+      << daemon.log_text();
 
-  const auto after_restart = get_job(*stub, running.job_id());
-  ASSERT_TRUE(after_restart);
-  ASSERT_TRUE(get_job(*stub, queued.job_id()));
-  const v1::Job resumed = wait_for_state(*stub, running.job_id(), v1::Job::SUCCEEDED);
-  EXPECT_EQ(resumed.attempt(), 2);
+  for (const v1::Job& job : {first, second}) {
+    const v1::Job done = wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED);
+    EXPECT_EQ(done.attempt(), 1);
+    EXPECT_EQ(done.worker_crashes(), 0u);
+    EXPECT_FALSE(done.has_worker());
+    expect_one_unbroken_attempt(*stub, job.job_id());
+  }
   wait_for_state(*stub, queued.job_id(), v1::Job::SUCCEEDED);
-
-  // The log tells the story: re-queued, resumed at the checkpoint.
-  const Watched w = watch(*stub, running.job_id());
-  ASSERT_TRUE(w.status.ok());
-  bool requeued = false, resumed_at_checkpoint = false;
-  std::uint64_t first_step_of_attempt_2 = 0;
-  for (const auto& e : w.events) {
-    if (e.has_state_change() && e.state_change().state() == v1::Job::QUEUED &&
-        e.state_change().message().find("daemon stopped") != std::string::npos) {
-      requeued = true;
-    }
-    if (e.has_state_change() && e.state_change().state() == v1::Job::RUNNING &&
-        e.state_change().attempt() == 2 &&
-        e.state_change().message().find("checkpoint at step") != std::string::npos) {
-      resumed_at_checkpoint = true;
-    }
-    if (e.has_progress() && e.attempt() == 2 && first_step_of_attempt_2 == 0) {
-      first_step_of_attempt_2 = e.progress().step();
-    }
-  }
-  EXPECT_TRUE(requeued);
-  EXPECT_TRUE(resumed_at_checkpoint);
-  EXPECT_GT(first_step_of_attempt_2, checkpoint_step);  // it did not start again from 0
-
-  // Bitwise the same as a run that was never interrupted; no half-written files.
   const fs::path reference = uninterrupted_result(daemon, long_one);
-  EXPECT_EQ(
-      shell(kSame + " " + result_of(daemon, running.job_id()).string() + " " + reference.string()),
-      0);
-  for (const auto& entry : fs::directory_iterator(daemon.data_dir() / "results")) {
-    EXPECT_NE(entry.path().extension(), ".partial") << entry.path();
-    if (entry.path().extension() != ".h5") continue;  // the XDMF sidecars
-    EXPECT_EQ(shell("h5dump -H " + entry.path().string() + " > /dev/null"), 0) << entry.path();
+  for (const v1::Job& job : {first, second}) {
+    EXPECT_EQ(
+        shell(kSame + " " + result_of(daemon, job.job_id()).string() + " " + reference.string()),
+        0);
   }
-  EXPECT_FALSE(fs::exists(daemon.data_dir() / "checkpoints" / (running.job_id() + ".ckpt")));
+  expect_no_leftovers(daemon);
 }
 
-TEST(CrashRecovery, AJobInterruptedMoreThanMaxAttemptsTimesFailsWithTheReason) {
-  Daemon daemon({"--max-attempts", "1"});
+TEST(CrashRecovery, SigtermLeavesTheWorkerRunningAndTheNextDaemonReadoptsIt) {
+  Daemon daemon({"--checkpoint-interval", "0.2"});
   auto stub = daemon.stub();
-  const v1::Job job = submit(*stub, long_scenario(20));
+  const v1::Scenario scenario = long_scenario(20);
+  const v1::Job job = submit(*stub, scenario);
   wait_for_step(*stub, job.job_id(), 5);
-  daemon.stop(SIGKILL);
+  EXPECT_EQ(daemon.stop(SIGTERM), 0);
+  EXPECT_NE(daemon.log_text().find("stopped cleanly"), std::string::npos) << daemon.log_text();
+  EXPECT_NE(daemon.log_text().find("left running in worker pid"), std::string::npos);
+  ASSERT_EQ(orphaned_workers().size(), 1u) << daemon.log_text();
+
   daemon.start();
   stub = daemon.stub();
-  const v1::Job failed = wait_for_state(*stub, job.job_id(), v1::Job::FAILED, 10s);
-  EXPECT_EQ(failed.failure().reason(), "TOO_MANY_ATTEMPTS");
-  EXPECT_NE(failed.failure().message().find("max_attempts is 1"), std::string::npos)
-      << failed.failure().message();
+  const v1::Job done = wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED);
+  EXPECT_EQ(done.attempt(), 1);
+  expect_one_unbroken_attempt(*stub, job.job_id());
+  EXPECT_EQ(shell(kSame + " " + result_of(daemon, job.job_id()).string() + " " +
+                  uninterrupted_result(daemon, scenario).string()),
+            0);
+  expect_no_leftovers(daemon);
 }
 
-TEST(CrashRecovery, SigtermStopsCleanlyAndTheRunningJobContinuesAfterTheRestart) {
-  Daemon daemon({"--checkpoint-interval", "0.2"});
+TEST(CrashRecovery, AWorkerThatFinishedWhileNoDaemonRanHasItsResultTakenAtRestart) {
+  Daemon daemon;
+  auto stub = daemon.stub();
+  const v1::Scenario scenario = long_scenario(1);
+  const v1::Job job = submit(*stub, scenario);
+  wait_for_step(*stub, job.job_id(), 2);
+  daemon.stop(SIGKILL);
+  const auto workers = orphaned_workers();
+  ASSERT_EQ(workers.size(), 1u);
+  int status = 0;
+  ASSERT_EQ(waitpid(workers[0], &status, 0), workers[0]);  // it runs to its end
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+
+  daemon.start();
+  stub = daemon.stub();
+  const v1::Job done = wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED, 30s);
+  EXPECT_EQ(done.attempt(), 1);
+  EXPECT_GT(done.result().size_bytes(), 0u);
+  EXPECT_EQ(done.result().size_bytes(), fs::file_size(result_of(daemon, job.job_id())));
+  expect_one_unbroken_attempt(*stub, job.job_id());
+  EXPECT_EQ(shell(kSame + " " + result_of(daemon, job.job_id()).string() + " " +
+                  uninterrupted_result(daemon, scenario).string()),
+            0);
+}
+
+TEST(CrashRecovery, AWorkerKilledWhileNoDaemonRanIsACrashAndResumesFromItsCheckpoint) {
+  Daemon daemon({"--checkpoint-interval", "0.2", "--worker-crash-backoff", "0.2"});
+  auto stub = daemon.stub();
+  const v1::Scenario scenario = long_scenario(3);
+  const v1::Job job = submit(*stub, scenario);
+  const std::uint64_t checkpoint = wait_for_checkpoint(*stub, job.job_id());
+  ASSERT_GT(checkpoint, 0u);
+  daemon.stop(SIGKILL);
+  const auto workers = orphaned_workers();
+  ASSERT_EQ(workers.size(), 1u);
+  ASSERT_EQ(kill(workers[0], SIGKILL), 0);
+  waitpid(workers[0], nullptr, 0);
+
+  daemon.start();
+  stub = daemon.stub();
+  const v1::Job done = wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED);
+  EXPECT_EQ(done.attempt(), 2);
+  EXPECT_EQ(done.worker_crashes(), 1u);
+  const Watched w = watch(*stub, job.job_id());
+  ASSERT_TRUE(w.status.ok()) << w.status.error_code() << " " << w.status.error_message();
+  bool crash_noted = false, resumed = false;
+  for (const auto& e : w.events) {
+    if (!e.has_state_change()) continue;
+    const std::string& message = e.state_change().message();
+    if (e.state_change().state() == v1::Job::QUEUED &&
+        message.find("worker crash 1 of 3") != std::string::npos &&
+        message.find("exit status is unknown") != std::string::npos) {
+      crash_noted = true;
+    }
+    if (e.state_change().state() == v1::Job::RUNNING &&
+        message.find("resuming") != std::string::npos) {
+      resumed = true;
+    }
+  }
+  EXPECT_TRUE(crash_noted);
+  EXPECT_TRUE(resumed);
+  EXPECT_EQ(shell(kSame + " " + result_of(daemon, job.job_id()).string() + " " +
+                  uninterrupted_result(daemon, scenario).string()),
+            0);
+  expect_no_leftovers(daemon);
+}
+
+TEST(CrashRecovery, WithStopWorkersOnShutdownSigtermRequeuesTheJobToResumeAfterTheRestart) {
+  Daemon daemon({"--checkpoint-interval", "0.2", "--stop-workers-on-shutdown"});
   auto stub = daemon.stub();
   const v1::Scenario scenario = long_scenario(3);
   const v1::Job job = submit(*stub, scenario);
   wait_for_checkpoint(*stub, job.job_id());
   EXPECT_EQ(daemon.stop(SIGTERM), 0);
   EXPECT_NE(daemon.log_text().find("stopped cleanly"), std::string::npos) << daemon.log_text();
+  EXPECT_TRUE(orphaned_workers().empty());
 
   daemon.start();
   stub = daemon.stub();
@@ -106,6 +200,22 @@ TEST(CrashRecovery, SigtermStopsCleanlyAndTheRunningJobContinuesAfterTheRestart)
   const fs::path reference = uninterrupted_result(daemon, scenario);
   EXPECT_EQ(
       shell(kSame + " " + result_of(daemon, job.job_id()).string() + " " + reference.string()), 0);
+}
+
+TEST(CrashRecovery, AJobStoppedMoreThanMaxAttemptsTimesWithoutACheckpointFailsWithTheReason) {
+  // No checkpoints: a stopped worker writes a last one otherwise.
+  Daemon daemon(
+      {"--max-attempts", "1", "--stop-workers-on-shutdown", "--checkpoint-interval", "-1"});
+  auto stub = daemon.stub();
+  const v1::Job job = submit(*stub, long_scenario(20));
+  wait_for_step(*stub, job.job_id(), 5);
+  daemon.stop(SIGTERM);
+  daemon.start();
+  stub = daemon.stub();
+  const v1::Job failed = wait_for_state(*stub, job.job_id(), v1::Job::FAILED, 10s);
+  EXPECT_EQ(failed.failure().reason(), "TOO_MANY_ATTEMPTS");
+  EXPECT_NE(failed.failure().message().find("max_attempts is 1"), std::string::npos)
+      << failed.failure().message();
 }
 
 TEST(CrashRecovery, ASubmittedJobIsDurableTheMomentSubmitReturns) {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -109,12 +110,44 @@ inline v1::Scenario long_scenario(double seconds_in_release = 4) {
   return small_scenario(seconds_in_release * 1.6 / kSlowdown);
 }
 
+/// The workers whose daemon has gone and that this process took over as
+/// their subreaper: `ldemd worker` processes whose parent is this process.
+inline std::vector<pid_t> orphaned_workers() {
+  std::vector<pid_t> out;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state;
+    pid_t parent = 0;
+    rest >> state >> parent;
+    if (parent != getpid()) continue;
+    std::ifstream cmdline(entry.path() / "cmdline");
+    std::string program, mode;
+    std::getline(cmdline, program, '\0');
+    std::getline(cmdline, mode, '\0');
+    if (mode == "worker") out.push_back(pid_t(std::stol(name)));
+  }
+  return out;
+}
+
 /// One ldemd process. Arguments beyond the defaults (a loopback port chosen
 /// by the system, one solver thread per worker, frequent progress) are added
 /// by the test; the data directory survives restarts of the same object.
+/// Workers outlive their daemon: this process is their subreaper, so that a
+/// restarted daemon finds them as a real one would, and the destructor ends
+/// those still running.
 class Daemon {
  public:
-  explicit Daemon(std::vector<std::string> args = {}) : args_(std::move(args)) { start(); }
+  explicit Daemon(std::vector<std::string> args = {}) : args_(std::move(args)) {
+    prctl(PR_SET_CHILD_SUBREAPER, 1);
+    start();
+  }
   ~Daemon() {
     // A daemon that ended by itself (a crash, a sanitizer report) fails the
     // test with its log, so that the streams it cut short are explained.
@@ -128,6 +161,10 @@ class Daemon {
                     << log_text();
     }
     if (pid_ > 0) stop(SIGKILL);
+    for (const pid_t worker : orphaned_workers()) {
+      kill(worker, SIGKILL);
+      waitpid(worker, nullptr, 0);
+    }
   }
 
   /// Starts the daemon and waits until it listens. Fails the test if it does

@@ -292,6 +292,36 @@ TEST(JobState, CrashesBackOffAndOnlyStallsOfTheDaemonCountAgainstTheJob) {
   EXPECT_EQ(next->job.attempt_start_step(), 80u);
 }
 
+// A worker that a reboot took is an interruption, not a crash of its own;
+// any ending of a RUNNING job forgets its worker record.
+TEST(JobState, AWorkerLostToARebootIsAnInterruptionAndAnEndingClearsTheWorkerRecord) {
+  v1::Job job = job_in(v1::Job::RUNNING, 1);
+  job.mutable_worker()->set_pid(4242);
+  WorkerEnd lost = ended(std::nullopt);
+  lost.exit.status_known = false;
+  lost.interruption = "the machine restarted during attempt 1";
+  const Transition t = worker_ended(job, lost, at(9));
+  EXPECT_EQ(t.job.state(), v1::Job::QUEUED);
+  EXPECT_EQ(t.job.worker_crashes(), 0u);
+  EXPECT_EQ(t.actions.backoff_seconds, 0);
+  EXPECT_NE(t.events.back().state_change().message().find("the machine restarted during attempt 1"),
+            std::string::npos)
+      << t.events.back().state_change().message();
+  EXPECT_FALSE(t.job.has_worker());
+  // Its outcome, when it wrote one before the reboot, counts.
+  lost.outcome = outcome(v1::Job::FAILED);
+  EXPECT_EQ(worker_ended(job, lost, at(9)).job.state(), v1::Job::FAILED);
+  // Without a reboot, an unknown ending is a crash and says so.
+  lost = ended(std::nullopt);
+  lost.exit.status_known = false;
+  const Transition crashed = worker_ended(job, lost, at(9));
+  EXPECT_EQ(crashed.job.worker_crashes(), 1u);
+  EXPECT_NE(crashed.events.back().state_change().message().find("exit status is unknown"),
+            std::string::npos);
+  EXPECT_FALSE(crashed.job.has_worker());
+  EXPECT_FALSE(recover(job, 3, at(9)).job.has_worker());
+}
+
 TEST(JobState, ProgressAndExpiryChangeTheRecordButNotTheState) {
   v1::Progress p;
   p.set_step(7);

@@ -97,8 +97,9 @@ class Daemon:
         self.start()
 
     def workers(self):
-        out = subprocess.run(["pgrep", "-P", str(self.proc.pid)], capture_output=True, text=True)
-        return [int(p) for p in out.stdout.split()]
+        # From the job records: a re-adopted worker is no child of this daemon.
+        page = call(self, "ListJobs", pb.ListJobsRequest(page_size=1000))
+        return [j.worker.pid for j in page.jobs if j.state == pb.Job.RUNNING and j.worker.pid > 0]
 
 
 def call(daemon, method, request, timeout=30):
@@ -234,7 +235,10 @@ def main():
             elif action == "sigkill_worker":
                 workers = daemon.workers()
                 if workers:
-                    os.kill(rng.choice(workers), signal.SIGKILL)
+                    try:
+                        os.kill(rng.choice(workers), signal.SIGKILL)
+                    except ProcessLookupError:
+                        pass  # it ended since the listing
             elif action == "sigkill_daemon":
                 daemon.restart(signal.SIGKILL)
             elif action == "sigterm_daemon":

@@ -157,16 +157,6 @@ Result<std::unique_ptr<WorkerProcess>> WorkerProcess::spawn(
 Result<std::unique_ptr<WorkerProcess>> WorkerProcess::adopt(
     const v1::WorkerRecord& record, const std::filesystem::path& spool_path,
     const std::filesystem::path& stderr_path) {
-  const int spool_fd = ::open(spool_path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (spool_fd < 0) {
-    return Status(StatusCode::kNotFound,
-                  "the worker's event spool " + spool_path.string() + ": " + strerror(errno),
-                  "WORKER_SPOOL_MISSING");
-  }
-  if (::lseek(spool_fd, off_t(record.events_offset()), SEEK_SET) < 0) {
-    ::close(spool_fd);
-    return Status(StatusCode::kInternal, "cannot seek in " + spool_path.string(), "INTERNAL");
-  }
   // The pidfd first, then the identity check: a process that ends after the
   // check leaves the pidfd on it, never on a successor with the same pid.
   int pidfd = record.pid() > 0 && record.boot_id() == boot_id() ? open_pidfd(record.pid()) : -1;
@@ -174,6 +164,21 @@ Result<std::unique_ptr<WorkerProcess>> WorkerProcess::adopt(
   if (pidfd >= 0 && (!stat || stat->state == 'Z' || stat->start_ticks != record.start_ticks())) {
     ::close(pidfd);
     pidfd = -1;
+  }
+  const int spool_fd = ::open(spool_path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (spool_fd < 0 || ::lseek(spool_fd, off_t(record.events_offset()), SEEK_SET) < 0) {
+    std::string why = "the worker's event spool " + spool_path.string() + ": " + strerror(errno);
+    if (spool_fd >= 0) ::close(spool_fd);
+    // Unreadable, the worker cannot be followed: it is stopped, so that the
+    // job's next attempt is the only writer of its files.
+    if (pidfd >= 0) {
+      ::syscall(SYS_pidfd_send_signal, pidfd, SIGKILL, nullptr, 0);
+      pollfd p{pidfd, POLLIN, 0};
+      ::poll(&p, 1, 5000);
+      ::close(pidfd);
+      why += "; its worker (pid " + std::to_string(record.pid()) + ") was killed";
+    }
+    return Status(StatusCode::kNotFound, why, "WORKER_SPOOL_MISSING");
   }
   std::unique_ptr<WorkerProcess> worker(
       new WorkerProcess(record.pid(), pidfd, false, spool_fd, record.events_offset(), stderr_path));

@@ -45,7 +45,8 @@ class WorkerProcess {
   /// The worker a previous daemon started, as `record` names it, read from
   /// its spool at `record.events_offset()`. A worker that has ended (or a pid
   /// now held by another process) is adopted as ended: its spool is read to
-  /// the end. Fails only when the spool cannot be opened.
+  /// the end. Fails only when the spool cannot be read; a worker still running
+  /// is then killed (nobody could follow it).
   static Result<std::unique_ptr<WorkerProcess>> adopt(const v1::WorkerRecord& record,
                                                       const std::filesystem::path& spool_path,
                                                       const std::filesystem::path& stderr_path);

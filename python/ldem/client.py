@@ -325,7 +325,11 @@ class Client:
                                       f"{self.settings.describe_server()} within "
                                       f"{self.settings.timeout:g} s (timeout=)",
                                       code="DEADLINE_EXCEEDED") from None
-                if e.code() != grpc.StatusCode.UNAVAILABLE or attempt == self.retries:
+                # CANCELLED: a unary call here is never cancelled by this side,
+                # so the daemon ended it as it shut down; a submit carries a
+                # request_id, so a retry cannot run it twice.
+                if (e.code() not in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.CANCELLED)
+                        or attempt == self.retries):
                     raise from_rpc_error(e, self.settings.describe_server(),
                                          scenario_call) from None
             # Waiting for the connection (rather than sleeping) makes the channel

@@ -199,7 +199,7 @@ TEST_F(WorkerRun, AnInvalidScenarioComesBackAsAFailedOutcome) {
 // (detach), a second one adopts it from the recorded offset and reads the
 // rest: every progress step once, in order, through to the outcome.
 TEST_F(WorkerRun, AnAdoptedWorkerIsReadOnFromItsRecordedOffsetMissingNothing) {
-  auto first = start(start_for(0.3));
+  auto first = start(start_for(3));  // about a second: progress events after the adoption too
   ASSERT_TRUE(first);
   std::vector<std::uint64_t> steps;
   while (steps.size() < 3) {
@@ -260,6 +260,27 @@ TEST_F(WorkerRun, ARecordWhosePidIsNowAnotherProcessIsAdoptedAsEnded) {
   adopted.value()->signal(SIGTERM);  // must not reach this test process
   adopted.value().reset();
   EXPECT_FALSE(WorkerProcess::adopt(record, dir_ / "no-such-spool", dir_ / "worker.log").ok());
+}
+
+// A worker whose spool is gone cannot be followed: adopting it fails and
+// kills it, so that the job's next attempt is the only one writing its files.
+TEST_F(WorkerRun, AWorkerWhoseSpoolIsGoneIsKilledNotLeftRunning) {
+  auto worker = start(start_for(50));
+  ASSERT_TRUE(worker);
+  ASSERT_TRUE(worker->next_event());
+  const v1::WorkerRecord record = worker->record();
+  const pid_t pid = worker->pid();
+  worker->detach();
+  worker.reset();
+  fs::remove(dir_ / "events");
+  const auto adopted = WorkerProcess::adopt(record, dir_ / "events", dir_ / "worker.log");
+  ASSERT_FALSE(adopted.ok());
+  EXPECT_EQ(adopted.status().reason(), "WORKER_SPOOL_MISSING");
+  EXPECT_NE(adopted.status().message().find("was killed"), std::string::npos)
+      << adopted.status().message();
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
 }
 
 // A daemon that dies between starting a worker and sending it its job (the

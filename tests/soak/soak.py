@@ -308,7 +308,11 @@ def main():
         for job in finals.values():
             name = pb.Job.State.Name(job.state)
             states[name] = states.get(name, 0) + 1
+        # How often a restarted daemon re-adopted a worker the previous one left.
+        with open(os.path.join(daemon.data_dir, "ldemd.log")) as f:
+            readopted = sum("re-adopted its worker" in line for line in f)
         print(json.dumps({"seed": args.seed, "seconds": args.seconds, "actions": counts,
+                          "workers_readopted": readopted,
                           "jobs": len(jobs), "deleted": len(deleted), "final_states": states,
                           "watchers": len(watchers), "max_rss_mb": daemon.max_rss / 2**20,
                           "problems": problems}, indent=1))

@@ -26,6 +26,7 @@ It prints one JSON record a line. It is not a test: nothing fails on a time.
 import argparse
 import json
 import os
+import signal
 import statistics
 import subprocess
 import sys
@@ -239,31 +240,38 @@ def bench_readopt(ldemd, tmp, restarts):
     proc, stub = start_daemon(ldemd, data, flags)
     ids = [stub.SubmitJob(pb.SubmitJobRequest(scenario=small_scenario(600))).job_id
            for _ in range(2)]
-
-    def steps():
-        return [stub.GetJob(pb.GetJobRequest(job_id=i)).progress.step for i in ids]
-
-    up, flowing = [], []
-    for _ in range(restarts):
-        while min(steps()) == 0:
-            time.sleep(0.02)
-        before = steps()
-        proc.kill()
+    jobs = lambda: [stub.GetJob(pb.GetJobRequest(job_id=i)) for i in ids]
+    pids, up, flowing = set(), [], []
+    try:
+        for _ in range(restarts):
+            while min(j.progress.step for j in jobs()) == 0:
+                time.sleep(0.02)
+            before = jobs()
+            pids.update(j.worker.pid for j in before)
+            proc.kill()
+            proc.wait()
+            os.remove(os.path.join(data, "ldemd.port"))
+            killed = time.time()
+            proc, stub = start_daemon(ldemd, data, flags)
+            up.append(time.time() - killed)
+            while any(now.progress.step <= then.progress.step
+                      for now, then in zip(jobs(), before)):
+                time.sleep(0.005)
+            flowing.append(time.time() - killed)
+        attempts = [j.attempt for j in jobs()]
+        for i in ids:
+            stub.CancelJob(pb.CancelJobRequest(job_id=i))
+            wait_done(stub, i)
+    finally:  # workers outlive their daemon: none is left behind
+        proc.terminate()
         proc.wait()
-        killed = time.time()
-        proc, stub = start_daemon(ldemd, data, flags)
-        up.append(time.time() - killed)
-        while any(now <= then for now, then in zip(steps(), before)):
-            time.sleep(0.005)
-        flowing.append(time.time() - killed)
-    attempts = [stub.GetJob(pb.GetJobRequest(job_id=i)).attempt for i in ids]
-    for i in ids:
-        stub.CancelJob(pb.CancelJobRequest(job_id=i))
-        wait_done(stub, i)
-    proc.terminate()
-    proc.wait()
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
     return {"figure": "readopt", "workers": 2, "restarts": restarts,
-            "attempts_after": attempts,
+            "worker_pids": len(pids), "attempts_after": attempts,
             "listening_median_seconds": statistics.median(up),
             "both_progressing_median_seconds": statistics.median(flowing),
             "both_progressing_max_seconds": max(flowing)}

@@ -311,14 +311,15 @@ void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker
     spdlog::info("job {}: left running in worker pid {} for the next daemon", job_id, worker.pid());
   } else {
     const WorkerExit exit = worker.wait();
-    // A worker that had ended without a word when this daemon adopted it
-    // may never have got its job (the daemon died between recording it and
-    // sending it). Like a reboot, that is not counted as the job's own crash
-    // (should it have crashed, max_attempts still bounds the retries).
+    // An adopted worker that ended without a word may never have got its job
+    // (the previous daemon died between recording it and sending it; the
+    // worker then exits as soon as it notices). Like a reboot, that is not
+    // counted as the job's own crash (should it have crashed, max_attempts
+    // still bounds the retries).
     std::string interruption;
     if (!worker.from_this_boot()) {
       interruption = "the machine restarted during attempt " + std::to_string(attempt);
-    } else if (worker.adopted() && !worker.alive_at_start() && first_offset == 0 &&
+    } else if (worker.adopted() && first_offset == 0 &&
                worker.record().events_offset() == 0) {
       interruption = "the daemon stopped as it started attempt " + std::to_string(attempt);
     }

@@ -145,30 +145,7 @@ TEST(CrashRecovery, AWorkerKilledWhileNoDaemonRanIsACrashAndResumesFromItsCheckp
 
   daemon.start();
   stub = daemon.stub();
-  const v1::Job done = wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED);
-  EXPECT_EQ(done.attempt(), 2);
-  EXPECT_EQ(done.worker_crashes(), 1u);
-  const Watched w = watch(*stub, job.job_id());
-  ASSERT_TRUE(w.status.ok()) << w.status.error_code() << " " << w.status.error_message();
-  bool crash_noted = false, resumed = false;
-  for (const auto& e : w.events) {
-    if (!e.has_state_change()) continue;
-    const std::string& message = e.state_change().message();
-    if (e.state_change().state() == v1::Job::QUEUED &&
-        message.find("worker crash 1 of 3") != std::string::npos &&
-        message.find("exit status is unknown") != std::string::npos) {
-      crash_noted = true;
-    }
-    if (e.state_change().state() == v1::Job::RUNNING &&
-        message.find("resuming") != std::string::npos) {
-      resumed = true;
-    }
-  }
-  EXPECT_TRUE(crash_noted);
-  EXPECT_TRUE(resumed);
-  EXPECT_EQ(shell(kSame + " " + result_of(daemon, job.job_id()).string() + " " +
-                  uninterrupted_result(daemon, scenario).string()),
-            0);
+  expect_resumed_after_one_crash(daemon, *stub, job.job_id(), scenario, "exit status is unknown");
   expect_no_leftovers(daemon);
 }
 
@@ -228,7 +205,7 @@ TEST(CrashRecovery, ASubmittedJobIsDurableTheMomentSubmitReturns) {
   stub = daemon.stub();
   const auto found = get_job(*stub, job.job_id());
   ASSERT_TRUE(found);
-  EXPECT_EQ(found->state(), v1::Job::QUEUED);
+  EXPECT_EQ(found->state(), v1::Job::QUEUED) << daemon.log_text();
 }
 
 }  // namespace

@@ -110,9 +110,9 @@ inline v1::Scenario long_scenario(double seconds_in_release = 4) {
   return small_scenario(seconds_in_release * 1.6 / kSlowdown);
 }
 
-/// The workers whose daemon has gone and that this process took over as
-/// their subreaper: `ldemd worker` processes whose parent is this process.
-inline std::vector<pid_t> orphaned_workers() {
+/// The `ldemd worker` processes whose parent is `parent` (zombies too, so
+/// that they can be reaped).
+inline std::vector<pid_t> workers_of(pid_t parent) {
   std::vector<pid_t> out;
   for (const auto& entry : fs::directory_iterator("/proc")) {
     const std::string name = entry.path().filename();
@@ -124,9 +124,9 @@ inline std::vector<pid_t> orphaned_workers() {
     if (close == std::string::npos) continue;
     std::istringstream rest(line.substr(close + 2));
     char state;
-    pid_t parent = 0;
-    rest >> state >> parent;
-    if (parent != getpid()) continue;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid != parent) continue;
     std::ifstream cmdline(entry.path() / "cmdline");
     std::string program, mode;
     std::getline(cmdline, program, '\0');
@@ -135,6 +135,10 @@ inline std::vector<pid_t> orphaned_workers() {
   }
   return out;
 }
+
+/// The workers whose daemon has gone and that this process took over as
+/// their subreaper (see Daemon).
+inline std::vector<pid_t> orphaned_workers() { return workers_of(getpid()); }
 
 /// One ldemd process. Arguments beyond the defaults (a loopback port chosen
 /// by the system, one solver thread per worker, frequent progress) are added
@@ -408,6 +412,36 @@ inline int shell(const std::string& command) {
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+
+/// The job, whose worker crashed once (its event says so, with `how`), was
+/// re-queued, resumed from its checkpoint as attempt 2 and ended with the
+/// result an uninterrupted run gives, bit for bit.
+inline void expect_resumed_after_one_crash(Daemon& daemon, v1::JobService::Stub& stub,
+                                           const std::string& job_id, const v1::Scenario& scenario,
+                                           const std::string& how) {
+  const v1::Job done = wait_for_state(stub, job_id, v1::Job::SUCCEEDED);
+  EXPECT_EQ(done.worker_crashes(), 1u);
+  EXPECT_EQ(done.attempt(), 2);
+  const Watched w = watch(stub, job_id);
+  ASSERT_TRUE(w.status.ok()) << w.status.error_code() << " " << w.status.error_message();
+  bool requeued = false, resumed = false;
+  for (const auto& e : w.events) {
+    if (!e.has_state_change()) continue;
+    const std::string& message = e.state_change().message();
+    if (e.state_change().state() == v1::Job::QUEUED) {
+      requeued = message.find("worker crash 1 of 3") != std::string::npos &&
+                 message.find(how) != std::string::npos;
+    }
+    if (e.state_change().state() == v1::Job::RUNNING && e.attempt() == 2) {
+      resumed = message.find("resuming from the checkpoint") != std::string::npos;
+    }
+  }
+  EXPECT_TRUE(requeued) << "no re-queue that says \"" << how << "\"";
+  EXPECT_TRUE(resumed);
+  const fs::path reference = uninterrupted_result(daemon, scenario);
+  EXPECT_EQ(shell(kSame + " " + result_of(daemon, job_id).string() + " " + reference.string()), 0);
+}
+
 
 /// grpc.health.v1.Health/Check for `service` ("" : the server), through a
 /// generic stub: the status, and the reply's bytes (`\x08\x01` is

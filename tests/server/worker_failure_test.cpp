@@ -7,26 +7,6 @@
 namespace ldem::testing {
 namespace {
 
-// The worker processes the daemon spawned (`ldemd worker --fd 3`).
-std::vector<pid_t> workers_of(pid_t daemon) {
-  std::vector<pid_t> out;
-  for (const auto& entry : fs::directory_iterator("/proc")) {
-    const std::string name = entry.path().filename();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream stat(entry.path() / "stat");
-    std::string line;
-    std::getline(stat, line);
-    const auto close = line.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream rest(line.substr(close + 2));
-    char state;
-    pid_t parent = 0;
-    rest >> state >> parent;
-    if (parent == daemon && state != 'Z') out.push_back(pid_t(std::stol(name)));
-  }
-  return out;
-}
-
 TEST(WorkerFailure, AWorkerKilledWithSigkillFailsOnlyItsJobWithTheReason) {
   Daemon daemon({"--concurrency", "2", "--max-worker-crashes", "1"});
   auto stub = daemon.stub();
@@ -73,24 +53,7 @@ TEST(WorkerFailure, AKilledWorkerIsRetriedFromItsCheckpointToTheSameResult) {
   const auto workers = workers_of(daemon.pid());
   ASSERT_EQ(workers.size(), 1u);
   ASSERT_EQ(kill(workers[0], SIGKILL), 0);
-
-  const v1::Job done = wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED);
-  EXPECT_EQ(done.worker_crashes(), 1u);
-  EXPECT_EQ(done.attempt(), 2);
-  const Watched w = watch(*stub, job.job_id());
-  ASSERT_TRUE(w.status.ok()) << w.status.error_message();
-  bool requeued = false;
-  for (const auto& e : w.events) {
-    if (e.has_state_change() && e.state_change().state() == v1::Job::QUEUED) {
-      const std::string& message = e.state_change().message();
-      requeued = message.find("worker crash 1 of 3") != std::string::npos &&
-                 message.find("killed by signal 9") != std::string::npos;
-    }
-  }
-  EXPECT_TRUE(requeued);
-  const fs::path reference = uninterrupted_result(daemon, scenario);
-  EXPECT_EQ(
-      shell(kSame + " " + result_of(daemon, job.job_id()).string() + " " + reference.string()), 0);
+  expect_resumed_after_one_crash(daemon, *stub, job.job_id(), scenario, "killed by signal 9");
 }
 
 TEST(WorkerFailure, AScenarioThatExhaustsTheWorkersMemoryLimitFailsWithOutOfMemory) {

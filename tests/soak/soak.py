@@ -211,12 +211,21 @@ def main():
                 w.start()
                 watchers.append(w)
             elif action == "cancel" and ids:
-                # Mostly one of the latest submits, which are likely still queued or running.
-                job_id = rng.choice(ids[-4:] if rng.random() < 0.8 else ids)
+                # Mostly a running job (its worker gets SIGTERM, maybe a re-adopted
+                # one), else one of the latest submits, likely still queued.
+                page = call(daemon, "ListJobs", pb.ListJobsRequest(page_size=1000))
+                running = [j.job_id for j in page.jobs
+                           if j.state == pb.Job.RUNNING and j.job_id not in deleted]
+                if running and rng.random() < 0.7:
+                    job_id = rng.choice(running)
+                else:
+                    job_id = rng.choice(ids[-4:] if rng.random() < 0.8 else ids)
                 try:
                     call(daemon, "CancelJob", pb.CancelJobRequest(job_id=job_id))
                     cancelled.add(job_id)
                     counts["cancel_accepted"] = counts.get("cancel_accepted", 0) + 1
+                    if job_id in running:
+                        counts["cancel_of_running"] = counts.get("cancel_of_running", 0) + 1
                 except grpc.RpcError as e:
                     if e.code() != grpc.StatusCode.FAILED_PRECONDITION:  # already ended
                         problems.append("cancel %s: %s" % (job_id, e.details()))

@@ -29,14 +29,19 @@ grpc::StatusCode to_grpc_code(StatusCode code) {
   return grpc::StatusCode::UNKNOWN;
 }
 
-grpc::Status error_status(grpc::ServerContextBase& context, grpc::StatusCode code,
-                          const std::string& message, const std::string& reason,
-                          const std::map<std::string, std::string>& metadata) {
+std::string error_detail_bytes(const std::string& reason,
+                               const std::map<std::string, std::string>& metadata) {
   v1::ErrorDetail detail;
   detail.set_reason(reason);
   detail.set_domain("ldem.v1");
   for (const auto& [key, value] : metadata) (*detail.mutable_metadata())[key] = value;
-  context.AddTrailingMetadata(kErrorTrailer, detail.SerializeAsString());
+  return detail.SerializeAsString();
+}
+
+grpc::Status error_status(grpc::ServerContextBase& context, grpc::StatusCode code,
+                          const std::string& message, const std::string& reason,
+                          const std::map<std::string, std::string>& metadata) {
+  context.AddTrailingMetadata(kErrorTrailer, error_detail_bytes(reason, metadata));
   return {code, message};
 }
 

@@ -18,6 +18,10 @@ inline constexpr const char* kValidationReportTrailer = "ldem-validation-report-
 
 grpc::StatusCode to_grpc_code(StatusCode code);
 
+/// The bytes of the `ldem-error-bin` trailer: an ErrorDetail.
+std::string error_detail_bytes(const std::string& reason,
+                               const std::map<std::string, std::string>& metadata = {});
+
 /// An error status whose ErrorDetail (reason, metadata) is added to the
 /// call's trailing metadata.
 grpc::Status error_status(grpc::ServerContextBase& context, grpc::StatusCode code,

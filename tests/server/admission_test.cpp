@@ -3,7 +3,7 @@
 // the admission pool, so every other call (health included) stays answered;
 // it stops when its client leaves, at the server's deadline and at SIGTERM;
 // the pool's queue is bounded; the result-size, label, stored-bytes and
-// request-id rules; fair share across owners.
+// request-id rules; a request that does not parse; fair share across owners.
 #include <google/protobuf/util/time_util.h>
 
 #include <functional>
@@ -260,6 +260,27 @@ TEST(Admission, AnOwnersStoredBytesAreCappedAndDeletingFreesThem) {
   v1::Job again;
   const grpc::Status after = stub->SubmitJob(context().get(), request, &again);
   EXPECT_TRUE(after.ok()) << after.error_message();
+}
+
+// Bytes that do not parse as the request message are INVALID_ARGUMENT with
+// the method's name (gRPC alone answers UNIMPLEMENTED with no message, as
+// for a method that does not exist); a method that does not exist still is.
+TEST(Admission, ARequestThatDoesNotParseIsInvalidArgumentNotUnimplemented) {
+  Daemon daemon;
+  const std::string garbage = "\xff\xff\xff\xff\x0f not protobuf";
+  for (const std::string method :
+       {"SubmitJob", "ValidateScenario", "GetJob", "ListJobs", "CancelJob", "DeleteJob"}) {
+    const RawReply reply = raw_call(daemon.channel(), "/ldem.v1.JobService/" + method, garbage);
+    EXPECT_EQ(reply.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << method;
+    EXPECT_EQ(reply.reason, "MALFORMED_REQUEST") << method;
+    EXPECT_NE(reply.status.error_message().find("/ldem.v1.JobService/" + method), std::string::npos)
+        << reply.status.error_message();
+  }
+  EXPECT_EQ(raw_call(daemon.channel(), "/ldem.v1.JobService/NoSuchMethod", "").status.error_code(),
+            grpc::StatusCode::UNIMPLEMENTED);
+  // A well-formed request on the same server is answered as ever.
+  EXPECT_EQ(raw_call(daemon.channel(), "/ldem.v1.JobService/ListJobs", "").status.error_code(),
+            grpc::StatusCode::OK);
 }
 
 TEST(Admission, ARequestIdReusedForAnotherRequestIsAlreadyExists) {

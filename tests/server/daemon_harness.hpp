@@ -442,40 +442,6 @@ inline void expect_resumed_after_one_crash(Daemon& daemon, v1::JobService::Stub&
   EXPECT_EQ(shell(kSame + " " + result_of(daemon, job_id).string() + " " + reference.string()), 0);
 }
 
-
-/// grpc.health.v1.Health/Check for `service` ("" : the server), through a
-/// generic stub: the status, and the reply's bytes (`\x08\x01` is
-/// HealthCheckResponse{status: SERVING}).
-inline std::pair<grpc::Status, std::string> health_check(
-    const std::shared_ptr<grpc::Channel>& channel, const std::string& service = "",
-    std::chrono::milliseconds deadline = std::chrono::seconds(10)) {
-  grpc::GenericStub generic(channel);
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + scaled(deadline));
-  // HealthCheckRequest{service}: field 1, length-delimited.
-  std::string wire;
-  if (!service.empty()) wire = std::string("\x0a", 1) + char(service.size()) + service;
-  grpc::Slice slice(wire);
-  grpc::ByteBuffer request(&slice, 1), reply;
-  std::mutex m;
-  std::condition_variable cv;
-  std::optional<grpc::Status> status;
-  generic.UnaryCall(&ctx, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &reply,
-                    [&](grpc::Status s) {
-                      std::lock_guard lock(m);
-                      status = s;
-                      cv.notify_one();
-                    });
-  std::unique_lock lock(m);
-  cv.wait(lock, [&] { return status.has_value(); });
-  std::string bytes;
-  std::vector<grpc::Slice> slices;
-  if (status->ok() && reply.Dump(&slices).ok()) {
-    for (const auto& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
-  }
-  return {*status, bytes};
-}
-
 /// The ErrorDetail reason in a failed call's trailers.
 inline std::string error_reason(const grpc::ClientContext& ctx) {
   const auto& trailers = ctx.GetServerTrailingMetadata();
@@ -484,6 +450,53 @@ inline std::string error_reason(const grpc::ClientContext& ctx) {
   v1::ErrorDetail detail;
   detail.ParseFromArray(it->second.data(), int(it->second.size()));
   return detail.reason();
+}
+
+/// A unary call of `method` with `wire` as the request's bytes, through a
+/// generic stub: the status, the reply's bytes and the ErrorDetail reason of
+/// the trailers.
+struct RawReply {
+  grpc::Status status;
+  std::string bytes, reason;
+};
+
+inline RawReply raw_call(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
+                         const std::string& wire,
+                         std::chrono::milliseconds deadline = std::chrono::seconds(10)) {
+  grpc::GenericStub generic(channel);
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + scaled(deadline));
+  grpc::Slice slice(wire);
+  grpc::ByteBuffer request(&slice, 1), reply;
+  std::mutex m;
+  std::condition_variable cv;
+  std::optional<grpc::Status> status;
+  generic.UnaryCall(&ctx, method, grpc::StubOptions(), &request, &reply, [&](grpc::Status s) {
+    std::lock_guard lock(m);
+    status = s;
+    cv.notify_one();
+  });
+  std::unique_lock lock(m);
+  cv.wait(lock, [&] { return status.has_value(); });
+  RawReply out{*status, "", error_reason(ctx)};
+  std::vector<grpc::Slice> slices;
+  if (status->ok() && reply.Dump(&slices).ok()) {
+    for (const auto& s : slices)
+      out.bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
+  }
+  return out;
+}
+
+/// grpc.health.v1.Health/Check for `service` ("" : the server): the status,
+/// and the reply's bytes (`\x08\x01` is HealthCheckResponse{status: SERVING}).
+inline std::pair<grpc::Status, std::string> health_check(
+    const std::shared_ptr<grpc::Channel>& channel, const std::string& service = "",
+    std::chrono::milliseconds deadline = std::chrono::seconds(10)) {
+  // HealthCheckRequest{service}: field 1, length-delimited.
+  std::string wire;
+  if (!service.empty()) wire = std::string("\x0a", 1) + char(service.size()) + service;
+  RawReply reply = raw_call(channel, "/grpc.health.v1.Health/Check", wire, deadline);
+  return {reply.status, reply.bytes};
 }
 
 }  // namespace ldem::testing

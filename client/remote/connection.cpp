@@ -202,7 +202,13 @@ RemoteError Connection::explain(const grpc::Status& status, const grpc::ClientCo
       e.exit_code = kExitJobFailed;
       break;
     case grpc::StatusCode::CANCELLED:
-      e.exit_code = kExitCancelled;
+      // ldemctl never cancels a unary call (a stream it cancels itself is
+      // reported otherwise): the server ended it, as it does to calls that
+      // arrive while it stops. Nothing was done; running again is safe.
+      e.exit_code = kExitUnreachable;
+      e.message = "the ldem server at " + where + " ended the call as it was stopping (" +
+                  (e.message.empty() ? "CANCELLED" : e.message) +
+                  "); nothing was done: run the command again once it is back";
       break;
     default:
       e.exit_code = kExitError;

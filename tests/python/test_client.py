@@ -409,5 +409,55 @@ class SecureTest(DaemonTestCase):
             self.client(ca_cert=self.cert, token_file=loose)
 
 
+class StoppingServerTest(unittest.TestCase):
+    """A server that ends calls CANCELLED, as gRPC does to calls that arrive
+    while a daemon stops (after which the daemon is back): the Python client
+    tries again; ldemctl says the server was stopping, exit 4 (unreachable)."""
+
+    def setUp(self):
+        import subprocess
+        from concurrent import futures
+
+        import grpc
+        from ldem.v1 import service_pb2
+
+        self.subprocess = subprocess
+        self.calls = 0
+        self.cancel_first = 1
+
+        def get_job(request, context):
+            self.calls += 1
+            if self.calls <= self.cancel_first:
+                context.abort(grpc.StatusCode.CANCELLED, "CANCELLED")
+            return service_pb2.Job(job_id=request.job_id, state=service_pb2.Job.SUCCEEDED)
+
+        handler = grpc.method_handlers_generic_handler("ldem.v1.JobService", {
+            "GetJob": grpc.unary_unary_rpc_method_handler(
+                get_job, request_deserializer=service_pb2.GetJobRequest.FromString,
+                response_serializer=service_pb2.Job.SerializeToString)})
+        self.server = grpc.server(futures.ThreadPoolExecutor(max_workers=2))
+        self.server.add_generic_rpc_handlers((handler,))
+        self.address = "127.0.0.1:%d" % self.server.add_insecure_port("127.0.0.1:0")
+        self.server.start()
+        self.addCleanup(self.server.stop, None)
+        self.dir = tempfile.mkdtemp(prefix="ldem_py_stopping_")
+        self.addCleanup(shutil.rmtree, self.dir, True)
+        self.env = clean_environment(os.path.join(self.dir, "home"))
+
+    def test_the_python_client_tries_a_cancelled_call_again(self):
+        with ldem.Client(self.address, env=self.env) as c:
+            self.assertEqual(c.get("j1").state, "SUCCEEDED")
+        self.assertEqual(self.calls, 2)
+
+    def test_ldemctl_says_the_server_was_stopping(self):
+        from fixture import LDEMCTL
+        self.cancel_first = 1000
+        ran = self.subprocess.run([LDEMCTL, "--server", self.address, "get", "j1"],
+                                  capture_output=True, text=True, env=self.env, timeout=60)
+        self.assertEqual(ran.returncode, 4, ran.stderr)
+        self.assertIn("ended the call as it was stopping", ran.stderr)
+        self.assertIn("run the command again", ran.stderr)
+
+
 if __name__ == "__main__":
     unittest.main()

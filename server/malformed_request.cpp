@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "malformed_request.hpp"
 
+#include <atomic>
 #include <string>
 
 #include "status_mapping.hpp"
@@ -38,7 +39,7 @@ class MalformedRequestInterceptor final : public grpc::experimental::Interceptor
 
  private:
   const std::string method_;
-  bool malformed_ = false;
+  std::atomic<bool> malformed_{false};  // the hook points may run on different threads
 };
 
 }  // namespace

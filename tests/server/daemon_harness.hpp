@@ -301,6 +301,10 @@ inline std::optional<v1::Job> get_job(v1::JobService::Stub& stub, const std::str
 inline v1::Job wait_for_state(v1::JobService::Stub& stub, const std::string& id,
                               v1::Job::State state, std::chrono::seconds timeout = 120s,
                               const std::string& token = "") {
+  if (id.empty()) {  // a submit that failed (and said so): nothing to wait for
+    ADD_FAILURE() << "no job id to wait for " << v1::Job::State_Name(state);
+    return v1::Job{};
+  }
   const auto deadline = std::chrono::steady_clock::now() + scaled(timeout);
   std::optional<v1::Job> job;
   while (std::chrono::steady_clock::now() < deadline) {

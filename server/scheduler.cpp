@@ -65,7 +65,19 @@ Scheduler::Scheduler(const v1::DaemonConfig& config, fs::path worker_binary, Job
       metrics_(metrics) {}
 
 Scheduler::~Scheduler() {
-  if (thread_.joinable()) shutdown();
+  if (thread_.joinable()) {
+    shutdown();  // the loop joins every supervisor
+    return;
+  }
+  // recover() may have started supervisors and the daemon's start failed
+  // after it: their workers are left for the next daemon.
+  {
+    std::lock_guard lock(mutex_);
+    for (auto& [id, r] : running_) r.worker->detach();
+  }
+  for (auto& [id, r] : running_) {
+    if (r.thread.joinable()) r.thread.join();
+  }
 }
 
 Result<v1::Job> Scheduler::store(const std::string& job_id, job_state::Transition& t) {
@@ -108,10 +120,21 @@ Status Scheduler::recover() {
                      interrupted.worker().pid(),
                      worker.value()->alive_at_start() ? "running" : "ended meanwhile",
                      interrupted.worker().events_offset());
+        const bool alive = worker.value()->alive_at_start();
         watch_worker(id, interrupted.attempt(), std::move(worker).value());
         adopted.insert(id);
+        // A cancel the previous daemon took may not have reached the worker.
+        if (alive && interrupted.cancel_requested()) {
+          std::lock_guard lock(mutex_);
+          Running& r = running_[id];
+          r.signalled_at = Clock::now();
+          r.worker->signal(SIGTERM);
+        }
         continue;
       }
+      // A worker that may still run but cannot be followed must not get a
+      // second one beside it: the daemon does not start.
+      if (worker.status().code() != StatusCode::kNotFound) return worker.status();
       spdlog::warn("job {}: cannot re-adopt its worker: {}", id, worker.status().message());
     }
     auto recovered = apply(interrupted.job_id(), [&](const v1::Job& job) {
@@ -140,6 +163,14 @@ void Scheduler::watch_worker(const std::string& job_id, int attempt,
   Running& r = running_[job_id];
   r.worker = std::move(worker);
   r.thread = std::thread(&Scheduler::supervise, this, job_id, attempt, std::ref(*r.worker));
+  if (stopping_) {  // started as shutdown() went over the running workers
+    if (config_.stop_workers_on_shutdown()) {
+      r.signalled_at = Clock::now();
+      r.worker->signal(SIGTERM);
+    } else {
+      r.worker->detach();
+    }
+  }
 }
 
 void Scheduler::start() { thread_ = std::thread(&Scheduler::loop, this); }
@@ -224,6 +255,8 @@ bool Scheduler::start_next() {
     job_state::Transition failed = job_state::spawn_failed(t.job, worker.status(), now_timestamp());
     failed.events.insert(failed.events.begin(), t.events.begin(), t.events.end());
     t = std::move(failed);
+    remove_quietly(paths_.events_spool(id));
+    remove_quietly(paths_.worker_log(id));
     spdlog::error("job {}: QUEUED -> FAILED: {}", id, t.job.failure().message());
   } else {
     *t.job.mutable_worker() = worker.value()->record();
@@ -253,11 +286,15 @@ void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker
   std::optional<std::uint64_t> checkpoint_step;
   std::uint64_t last_step = 0;
   const std::uint64_t first_offset = worker.record().events_offset();
+  // Where the published events end in the spool. The outcome is not an event
+  // (finish() stores it): the offset stays before it, so that a daemon that
+  // dies before finish() reads it again.
+  std::uint64_t published_to = first_offset;
   auto flush = [&] {
     if (batch.empty() && !progress && !checkpoint_step) return;
     // The spool offset goes with the events, in one transaction: a daemon
     // that re-adopts the worker reads on from there, nothing twice or lost.
-    const std::uint64_t offset = worker.record().events_offset();
+    const std::uint64_t offset = published_to;
     Status stored = apply(job_id, [&](const v1::Job& job) -> Result<job_state::Transition> {
                       auto t = job_state::progress(job, progress, checkpoint_step, std::move(batch),
                                                    now_timestamp());
@@ -303,11 +340,12 @@ void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker
       case v1::WorkerEvent::KIND_NOT_SET:
         break;
     }
+    if (!outcome) published_to = worker.record().events_offset();
     if (e.kind_case() != v1::JobEvent::KIND_NOT_SET) batch.push_back(std::move(e));
     if (outcome || batch.size() >= kMaxBatch || !worker.has_event_ready()) flush();
   }
   flush();
-  if (worker.detached()) {
+  if (worker.detached() && !outcome) {
     spdlog::info("job {}: left running in worker pid {} for the next daemon", job_id, worker.pid());
   } else {
     const WorkerExit exit = worker.wait();
@@ -319,8 +357,7 @@ void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker
     std::string interruption;
     if (!worker.from_this_boot()) {
       interruption = "the machine restarted during attempt " + std::to_string(attempt);
-    } else if (worker.adopted() && first_offset == 0 &&
-               worker.record().events_offset() == 0) {
+    } else if (worker.adopted() && first_offset == 0 && worker.record().events_offset() == 0) {
       interruption = "the daemon stopped as it started attempt " + std::to_string(attempt);
     }
     finish(job_id, outcome, exit, std::move(interruption));
@@ -379,6 +416,11 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
   if (!finished.ok()) {
     spdlog::warn("job {}: worker ended ({}), job not updated: {}", job_id, exit.describe(),
                  finished.status().message());
+    // A deleted job's files go; otherwise the spool stays for a restart.
+    if (finished.status().code() == StatusCode::kNotFound) {
+      remove_quietly(paths_.events_spool(job_id));
+      remove_quietly(paths_.worker_log(job_id));
+    }
     return;
   }
   const v1::Job& job = finished->job;
@@ -452,6 +494,8 @@ Status Scheduler::remove(const std::string& job_id) {
   log_.forget(job_id);
   remove_result(paths_, job_id);
   remove_checkpoint(paths_, job_id);
+  remove_quietly(paths_.events_spool(job_id));
+  remove_quietly(paths_.worker_log(job_id));
   spdlog::info("job {}: deleted", job_id);
   return {};
 }

@@ -137,18 +137,28 @@ Result<std::unique_ptr<WorkerProcess>> WorkerProcess::spawn(
     ::close(spool_fd);
     return error(program);
   }
+  const int pidfd = open_pidfd(pid);
+  const int pidfd_errno = errno;
   std::unique_ptr<WorkerProcess> worker(
-      new WorkerProcess(pid, open_pidfd(pid), true, spool_fd, 0, stderr_path));
+      new WorkerProcess(pid, pidfd, true, spool_fd, 0, stderr_path));
   worker->start_fd_ = parent_fd;
   worker->boot_id_ = boot_id();
-  if (const auto stat = process_stat(pid)) worker->start_ticks_ = stat->start_ticks;
+  const auto stat = process_stat(pid);
+  if (stat) worker->start_ticks_ = stat->start_ticks;
+  // Without a pidfd (Linux >= 5.3) its end would go unnoticed, without its
+  // start time a restarted daemon could not tell it from a successor.
+  if (pidfd < 0 || !stat || worker->boot_id_.empty()) {
+    errno = pidfd < 0 ? pidfd_errno : ENOENT;
+    return error(pidfd < 0 ? "pidfd_open" : "reading /proc/<pid>/stat");  // killed with `worker`
+  }
   // The limit is set before the worker gets its start message, so before it
   // allocates anything for the model.
   if (memory_limit_bytes > 0) {
     const rlimit limit{memory_limit_bytes, memory_limit_bytes};
     if (::prlimit(pid, RLIMIT_AS, &limit, nullptr) != 0) {
+      const Status failed = error("setting the memory limit");
       worker->signal(SIGKILL);
-      return error("setting the memory limit");
+      return failed;
     }
   }
   return worker;
@@ -159,7 +169,15 @@ Result<std::unique_ptr<WorkerProcess>> WorkerProcess::adopt(
     const std::filesystem::path& stderr_path) {
   // The pidfd first, then the identity check: a process that ends after the
   // check leaves the pidfd on it, never on a successor with the same pid.
-  int pidfd = record.pid() > 0 && record.boot_id() == boot_id() ? open_pidfd(record.pid()) : -1;
+  const bool may_run = record.pid() > 0 && record.boot_id() == boot_id();
+  int pidfd = may_run ? open_pidfd(record.pid()) : -1;
+  if (may_run && pidfd < 0 && errno != ESRCH) {
+    // It may be running, and it cannot be followed: not "ended".
+    return Status(StatusCode::kInternal,
+                  "cannot open a pidfd on worker pid " + std::to_string(record.pid()) + ": " +
+                      strerror(errno),
+                  "WORKER_NOT_ADOPTABLE");
+  }
   const auto stat = pidfd >= 0 ? process_stat(record.pid()) : std::nullopt;
   if (pidfd >= 0 && (!stat || stat->state == 'Z' || stat->start_ticks != record.start_ticks())) {
     ::close(pidfd);

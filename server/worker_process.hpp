@@ -37,7 +37,7 @@ class WorkerProcess {
   /// (it outlives the daemon), with a socket on fd 3, the event spool
   /// `spool_path` (truncated) on fd 4 and its stderr in `stderr_path`, and
   /// limits its address space to `memory_limit_bytes` (0: no limit). The job
-  /// reaches it with send_start().
+  /// reaches it with send_start(). Needs Linux >= 5.3 (pidfds).
   static Result<std::unique_ptr<WorkerProcess>> spawn(const std::filesystem::path& binary,
                                                       std::uint64_t memory_limit_bytes,
                                                       const std::filesystem::path& spool_path,
@@ -45,8 +45,9 @@ class WorkerProcess {
   /// The worker a previous daemon started, as `record` names it, read from
   /// its spool at `record.events_offset()`. A worker that has ended (or a pid
   /// now held by another process) is adopted as ended: its spool is read to
-  /// the end. Fails only when the spool cannot be read; a worker still running
-  /// is then killed (nobody could follow it).
+  /// the end. Fails kNotFound when the spool cannot be read (a worker still
+  /// running is then killed: nobody could follow it), kInternal when a
+  /// process that may be the worker cannot be watched (no pidfd).
   static Result<std::unique_ptr<WorkerProcess>> adopt(const v1::WorkerRecord& record,
                                                       const std::filesystem::path& spool_path,
                                                       const std::filesystem::path& stderr_path);

@@ -6,6 +6,10 @@
 // while no daemon watched has its outcome taken, or counts as a crash and
 // resumes from its checkpoint. With stop_workers_on_shutdown a SIGTERM
 // re-queues the running jobs instead.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
 #include "daemon_harness.hpp"
 
 namespace ldem::testing {
@@ -193,6 +197,39 @@ TEST(CrashRecovery, AJobStoppedMoreThanMaxAttemptsTimesWithoutACheckpointFailsWi
   EXPECT_EQ(failed.failure().reason(), "TOO_MANY_ATTEMPTS");
   EXPECT_NE(failed.failure().message().find("max_attempts is 1"), std::string::npos)
       << failed.failure().message();
+}
+
+// A daemon that re-adopted a worker and then cannot listen (its port is
+// taken) exits with its error, not an abort, and leaves the worker running
+// for the next one.
+TEST(CrashRecovery, ADaemonThatCannotListenAfterAdoptingExitsCleanlyAndLeavesTheWorker) {
+  Daemon daemon;
+  auto stub = daemon.stub();
+  const v1::Job job = submit(*stub, long_scenario(20));
+  wait_for_step(*stub, job.job_id(), 5);
+  daemon.stop(SIGKILL);
+  ASSERT_EQ(orphaned_workers().size(), 1u);
+
+  const int busy = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(busy, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  ASSERT_EQ(listen(busy, 1), 0);
+  socklen_t length = sizeof address;
+  ASSERT_EQ(getsockname(busy, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  const int code = shell(std::string(LDEMD_PATH) + " --data-dir " + daemon.data_dir().string() +
+                         " --listen 127.0.0.1:" + std::to_string(ntohs(address.sin_port)) +
+                         " --worker-threads 1 >> " + daemon.log_path().string() + " 2>&1");
+  close(busy);
+  EXPECT_EQ(code, 1) << daemon.log_text();
+  EXPECT_NE(daemon.log_text().find("cannot listen"), std::string::npos) << daemon.log_text();
+  EXPECT_EQ(orphaned_workers().size(), 1u) << "the worker did not survive the failed start";
+
+  daemon.start();
+  stub = daemon.stub();
+  const v1::Job done = wait_for_state(*stub, job.job_id(), v1::Job::SUCCEEDED);
+  EXPECT_EQ(done.attempt(), 1);
 }
 
 TEST(CrashRecovery, ASubmittedJobIsDurableTheMomentSubmitReturns) {

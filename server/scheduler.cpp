@@ -285,7 +285,7 @@ void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker
   std::optional<v1::Progress> progress;
   std::optional<std::uint64_t> checkpoint_step;
   std::uint64_t last_step = 0;
-  const std::uint64_t first_offset = worker.record().events_offset();
+  const std::uint64_t first_offset = worker.events_read();
   // Where the published events end in the spool. The outcome is not an event
   // (finish() stores it): the offset stays before it, so that a daemon that
   // dies before finish() reads it again.
@@ -340,7 +340,7 @@ void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker
       case v1::WorkerEvent::KIND_NOT_SET:
         break;
     }
-    if (!outcome) published_to = worker.record().events_offset();
+    if (!outcome) published_to = worker.events_read();
     if (e.kind_case() != v1::JobEvent::KIND_NOT_SET) batch.push_back(std::move(e));
     if (outcome || batch.size() >= kMaxBatch || !worker.has_event_ready()) flush();
   }
@@ -357,7 +357,7 @@ void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker
     std::string interruption;
     if (!worker.from_this_boot()) {
       interruption = "the machine restarted during attempt " + std::to_string(attempt);
-    } else if (worker.adopted() && first_offset == 0 && worker.record().events_offset() == 0) {
+    } else if (worker.adopted() && first_offset == 0 && worker.events_read() == 0) {
       interruption = "the daemon stopped as it started attempt " + std::to_string(attempt);
     }
     finish(job_id, outcome, exit, std::move(interruption));

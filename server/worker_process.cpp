@@ -235,7 +235,7 @@ v1::WorkerRecord WorkerProcess::record() const {
   r.set_pid(pid_);
   r.set_start_ticks(start_ticks_);
   r.set_boot_id(boot_id_);
-  r.set_events_offset(reader_.consumed());
+  r.set_events_offset(events_read());
   return r;
 }
 

@@ -61,6 +61,8 @@ class WorkerProcess {
   /// What a restarted daemon needs to find this process again; its
   /// events_offset is the spool offset read so far.
   v1::WorkerRecord record() const;
+  /// Spool bytes taken by the events read so far (record()'s events_offset).
+  std::uint64_t events_read() const { return reader_.consumed(); }
   pid_t pid() const { return pid_; }
   /// True when the process was running when adopted (or was spawned).
   bool alive_at_start() const { return pidfd_ >= 0; }

@@ -59,6 +59,11 @@ add_subdirectory(server)
 add_subdirectory(python)
 add_subdirectory(bench)
 
+# The daemon's and the CLI's manuals, beside the binaries (share/doc/ldem):
+# deploy/ldemd.service's Documentation= names the installed daemon.md.
+include(GNUInstallDirs)
+install(FILES docs/daemon.md docs/ldemctl.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
 if(LDEM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

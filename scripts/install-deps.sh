@@ -1,34 +1,61 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages ldem builds, tests and runs with. Idempotent:
 # packages already present are skipped, so a second run does nothing.
+#   scripts/install-deps.sh [--build-only] [--list]
+# --build-only: only what building ldemd and ldemctl needs (the container's
+# build stage); no test, fuzzing, plotting or ParaView packages.
+# --list: print the package names, one a line, and install nothing.
 set -euo pipefail
 
-packages=(
-  build-essential cmake ninja-build pkg-config git
+# Configuring the project (every find_package of CMakeLists.txt, protoc and
+# gRPC's C++ and Python plugins) and building ldemd and ldemctl.
+build_packages=(
+  build-essential cmake ninja-build pkg-config
   protobuf-compiler libprotobuf-dev
   libgrpc++-dev protobuf-compiler-grpc
   libeigen3-dev
   librandom123-dev
-  libhdf5-dev hdf5-tools
+  libhdf5-dev
   libspdlog-dev libfmt-dev
-  libgtest-dev libgmock-dev
   libsqlite3-dev
-  # ldemd: metrics, journald, SHA-256/TLS, test certificates
-  prometheus-cpp-dev libsystemd-dev openssl
-  libssl-dev
+  # ldemd: metrics, journald, SHA-256/TLS
+  prometheus-cpp-dev libsystemd-dev libssl-dev
   libcli11-dev
+)
+other_packages=(
+  git hdf5-tools
+  libgtest-dev libgmock-dev
+  # test certificates
+  openssl
   libomp-dev
   libbenchmark-dev
   # the fuzz targets (scripts/run-fuzz.sh): clang's libFuzzer
   clang libfuzzer-14-dev
   # XDMF readers for the sidecar test (replaces python3-vtk9, which has none)
   python3-paraview
+  # rendering with pvpython without a display (scripts/render-snapshot.py)
+  xvfb xauth
   python3-h5py python3-numpy python3-matplotlib python3-grpcio python3-protobuf
   # the Python package python/ldem: results as xarray objects, compare as a DataFrame
   python3-xarray python3-pandas
   # its install test: pip into a venv over these packages
   python3-venv python3-pip
 )
+
+packages=("${build_packages[@]}" "${other_packages[@]}")
+list=false
+for arg in "$@"; do
+  case $arg in
+    --build-only) packages=("${build_packages[@]}") ;;
+    --list) list=true ;;
+    *) echo "usage: $0 [--build-only] [--list]" >&2; exit 2 ;;
+  esac
+done
+
+if $list; then
+  printf '%s\n' "${packages[@]}"
+  exit 0
+fi
 
 missing=()
 for p in "${packages[@]}"; do

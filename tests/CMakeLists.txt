@@ -57,3 +57,11 @@ foreach(name client results config progress examples install)
   set_tests_properties(python.${name} PROPERTIES LABELS client TIMEOUT 240 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;LDEMD=$<TARGET_FILE:ldemd>;LDEMCTL=$<TARGET_FILE:ldemctl>;LDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# deploy/: the container recipe and the systemd unit read as a linter would
+# (no container engine here), and systemd-analyze verify where it exists.
+add_test(NAME deploy.container_recipe
+  COMMAND /usr/bin/python3 -m unittest tests/deploy/container_recipe_test.py
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.container_recipe PROPERTIES LABELS unit TIMEOUT 120
+  ENVIRONMENT "LDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")

@@ -65,3 +65,9 @@ add_test(NAME deploy.container_recipe
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.container_recipe PROPERTIES LABELS unit TIMEOUT 120
   ENVIRONMENT "LDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+
+# docs/scenario-reference.md is generated from scenario.proto's comments: fails
+# with a diff when the proto changed and the reference was not regenerated.
+add_test(NAME docs.scenario_reference
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/gen-scenario-reference.py --check)
+set_tests_properties(docs.scenario_reference PROPERTIES LABELS unit TIMEOUT 60)

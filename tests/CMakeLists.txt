@@ -71,3 +71,11 @@ set_tests_properties(deploy.container_recipe PROPERTIES LABELS unit TIMEOUT 120
 add_test(NAME docs.scenario_reference
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/gen-scenario-reference.py --check)
 set_tests_properties(docs.scenario_reference PROPERTIES LABELS unit TIMEOUT 60)
+
+# scripts/render-snapshot.py under xvfb-run: a small run's XDMF sidecar
+# rendered headless, the PNG checked to show the field (77: no pvpython/xvfb-run).
+add_test(NAME deploy.headless_render
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/headless_render_test.sh
+          $<TARGET_FILE:ldemctl> ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.headless_render PROPERTIES LABELS client TIMEOUT 120
+  SKIP_RETURN_CODE 77)

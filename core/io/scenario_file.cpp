@@ -14,13 +14,72 @@
 #include <cstring>
 #include <fstream>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <system_error>
 #include <utility>
 #include <vector>
 
+#include "common/nearest_name.hpp"
+
 namespace ldem {
 namespace {
+
+// What to write instead of an unknown field `name` of `message`: the nearest
+// of its fields (proto or JSON spelling, whichever is nearer) if it looks
+// like a slip, else the list of them.
+std::string unknown_field_hint(const google::protobuf::Descriptor& message,
+                               const std::string& name) {
+  std::vector<std::string> names;
+  std::string listed;
+  for (int i = 0; i < message.field_count(); ++i) {
+    const google::protobuf::FieldDescriptor& f = *message.field(i);
+    names.push_back(f.name());
+    if (f.json_name() != f.name()) names.push_back(f.json_name());
+    listed += (i > 0 ? ", " : "") + f.name();
+  }
+  if (const auto nearest = nearest_name(name, names)) return "; did you mean \"" + *nearest + "\"?";
+  return "; " + message.name() + "'s fields are " + listed;
+}
+
+// The text parser's unknown-field error with a hint appended; any other
+// error unchanged.
+std::string with_text_field_hint(const std::string& error) {
+  static const std::regex unknown(R"re(Message type "([^"]+)" has no field named "([^"]+)")re");
+  std::smatch m;
+  if (!std::regex_search(error, m, unknown)) return error;
+  const google::protobuf::Descriptor* message =
+      google::protobuf::DescriptorPool::generated_pool()->FindMessageTypeByName(m[1].str());
+  return message == nullptr ? error : error + unknown_field_hint(*message, m[2].str());
+}
+
+// The message at a JSON error's path ("regions[0].box"), by proto or JSON
+// field names; nullptr when the path does not lead to one.
+const google::protobuf::Descriptor* message_at(std::string_view path) {
+  const google::protobuf::Descriptor* message = v1::Scenario::descriptor();
+  std::size_t begin = 0;
+  while (message != nullptr && begin < path.size()) {
+    std::size_t end = path.find('.', begin);
+    if (end == std::string_view::npos) end = path.size();
+    std::string segment(path.substr(begin, end - begin));
+    segment = segment.substr(0, segment.find('['));
+    const google::protobuf::FieldDescriptor* f = message->FindFieldByName(segment);
+    if (f == nullptr) f = message->FindFieldByCamelcaseName(segment);
+    message = f == nullptr ? nullptr : f->message_type();
+    begin = end + 1;
+  }
+  return message;
+}
+
+// The JSON parser's unknown-field error ("(regions[0]) name: Cannot find
+// field.") with a hint appended; any other error unchanged.
+std::string with_json_field_hint(const std::string& error) {
+  static const std::regex unknown(R"re(^(?:\(([^)]*)\) )?([^ :]+): Cannot find field\.)re");
+  std::smatch m;
+  if (!std::regex_search(error, m, unknown)) return error;
+  const google::protobuf::Descriptor* message = message_at(m[1].str());
+  return message == nullptr ? error : error + unknown_field_hint(*message, m[2].str());
+}
 
 // Collects every error the text-format parser reports; protobuf's line and
 // column are 0-based, ours 1-based.
@@ -32,7 +91,7 @@ class CollectingErrorCollector final : public google::protobuf::io::ErrorCollect
                 const std::string& message) override {
     violations_.push_back(
         {source_name_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1),
-         message});
+         with_text_field_hint(message)});
   }
 
   std::vector<FieldViolation>& violations() { return violations_; }
@@ -111,7 +170,7 @@ Result<v1::Scenario> parse_json(std::string_view text, std::string_view source_n
     }
     const auto position = json_error_position(text, what);
     // The parser's context lines are of no use once the place is known or lost.
-    what = what.substr(0, what.find('\n'));
+    what = with_json_field_hint(what.substr(0, what.find('\n')));
     if (position) {
       const std::string line = std::to_string(position->first);
       const std::string column = std::to_string(position->second);

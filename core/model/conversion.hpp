@@ -89,5 +89,11 @@ void warn_idle_pressures(Conversion& c);
 /// The derived counts, memory estimate, damage constants, wavelengths and
 /// their warnings of a model that passed every check (model/derive_report.cpp).
 void derive_report(Conversion& c);
+/// Warnings about valid but implausible values: materials outside the ranges
+/// of ground and structures, loads beyond small strains or far beyond the
+/// ground's strength, probes no wave reaches by end_time or inside the
+/// absorbing layer, a layer that takes much of the domain
+/// (model/plausibility.cpp). After derive_report().
+void warn_implausible(Conversion& c);
 
 }  // namespace ldem

@@ -96,6 +96,20 @@ std::string format_report(const Model& model, const ModelReport& r) {
       append(out,
              "  absorbing:    dashpots + damping layer %.3g m thick, peak %.3g 1/s, exponent %g\n",
              layer.thickness, layer.peak_damping, layer.exponent);
+      // Where it is: what lies there is damped, not free.
+      out += "                layer at";
+      for (int f = 0; f < 6; ++f) {
+        const Face face = static_cast<Face>(f);
+        if (model.boundary(face) != BoundaryKind::Absorbing) continue;
+        const int axis = face_axis(face);
+        const double from = face_is_max(face) ? box.max[axis] - layer.thickness : box.min[axis];
+        append(out, " %s (%s %g..%g m)", face_name(face),
+               axis == 0   ? "x"
+               : axis == 1 ? "y"
+                           : "z",
+               from, from + layer.thickness);
+      }
+      out += "\n";
     } else {
       out += "  absorbing:    dashpots only (no damping layer)\n";
     }

@@ -59,6 +59,7 @@ Result<Model> validate(const v1::Scenario& scenario) {
   c.model.scenario_text = to_text(scenario);
   warn_idle_pressures(c);
   derive_report(c);
+  warn_implausible(c);
   return std::move(c.model);
 }
 

@@ -21,6 +21,9 @@ namespace {
 
 // Steps beyond 2^53 cannot be counted exactly in a double time.
 constexpr double kMaxSteps = 9007199254740992.0;
+// Fewer steps than this cannot resolve a wave (a pulse needs tens of steps
+// per period): a warning, since a test model may want just that.
+constexpr std::uint64_t kFewestResolvingSteps = 20;
 
 struct Findings {
   std::vector<FieldViolation> violations;
@@ -175,6 +178,12 @@ Result<Prepared> prepare(const Model& model, std::stop_token stop) {
   }
   if (!f.violations.empty()) return Status::invalid_argument(std::move(f.violations));
   p.time_step = time_step_for(model, est.dt_limit);
+  if (p.time_step.steps < kFewestResolvingSteps) {
+    f.warn("time: only " + std::to_string(p.time_step.steps) + " time steps (dt = " + sci(dt) +
+           " s) to end_time = " + num(model.end_time) +
+           " s resolve no wave; a run has hundreds "
+           "at least: use smaller cells (cell_size) or a longer end_time");
+  }
   p.warnings = std::move(f.warnings);
   // After the estimate, which does not need them: the peak holds one or the other.
   assign_bar_strengths(model, p.lattice);

@@ -15,6 +15,7 @@
 #include <tuple>
 #include <utility>
 
+#include "model/field_text.hpp"
 #include "solver/damage_update.hpp"
 #include "solver/lattice_kernel.hpp"
 
@@ -236,19 +237,88 @@ double Simulation::kinetic_energy() const {
 Status Simulation::check_stability() {
   const double kinetic = kinetic_energy();
   max_checked_work_ = std::max(max_checked_work_, std::abs(ledger_.external_work));
+  const std::string when = " at t = " + num(time()) + " s (step " + std::to_string(state_.step) +
+                           " of " + std::to_string(time_step_.steps) + ")";
   if (!std::isfinite(kinetic)) {
     return {StatusCode::kFailedPrecondition,
-            "unstable: the energy became non-finite at t = " + std::to_string(time()) + " s",
+            "unstable: the energy became non-finite" + when + "; " + instability_diagnosis(),
             "NUMERICAL_INSTABILITY"};
   }
   // Energy far above all the work ever put in can only come from instability.
   if (state_.step > 10 && max_checked_work_ > 0 && kinetic > 1e3 * max_checked_work_) {
     return {StatusCode::kFailedPrecondition,
-            "unstable: the kinetic energy grew to " + std::to_string(kinetic) +
-                " J, 1000 times the external work, at t = " + std::to_string(time()) + " s",
+            "unstable: the kinetic energy grew to " + sci(kinetic) + " J, over 1000 times the " +
+                sci(max_checked_work_) + " J of external work," + when + "; " +
+                instability_diagnosis(),
             "NUMERICAL_INSTABILITY"};
   }
   return {};
+}
+
+std::string Simulation::instability_diagnosis() const {
+  // The node of largest kinetic energy: where the growth is, or began; a
+  // non-finite one ranks above every finite one.
+  const auto rank = [](double e) { return std::isnan(e) ? INFINITY : e; };
+  NodeKind worst_kind = NodeKind::Corner;
+  std::size_t worst_slot = 0;
+  double worst = -1;
+  for (NodeKind kind : {NodeKind::Corner, NodeKind::Centre}) {
+    const NodeTable& t = lattice_.nodes(kind);
+    const NodeState& s = state_.nodes(kind);
+    for (std::size_t i = 0; i < t.mass.size(); ++i) {
+      const double e =
+          t.mass[i] * (s.v[0][i] * s.v[0][i] + s.v[1][i] * s.v[1][i] + s.v[2][i] * s.v[2][i]);
+      if (t.mass[i] > 0 && rank(e) > worst) {
+        worst = rank(e);
+        worst_kind = kind;
+        worst_slot = i;
+      }
+    }
+  }
+  const LatticeGrid& g = lattice_.grid;
+  const std::size_t row = worst_slot / g.row_stride;
+  const std::uint32_t rows_per_layer = worst_kind == NodeKind::Corner ? g.ny + 1 : g.ny;
+  const NodeRef node{worst_kind, std::uint32_t(worst_slot % g.row_stride - 1),
+                     std::uint32_t(row % rows_per_layer), std::uint32_t(row / rows_per_layer)};
+  const Vec3 at_node = lattice_.position(node);
+  const NodeState& s = state_.nodes(worst_kind);
+  const double displacement =
+      std::hypot(s.u[0][worst_slot], s.u[1][worst_slot], s.u[2][worst_slot]);
+  const auto cell = [](std::uint32_t n, std::uint32_t cells) { return std::min(n, cells - 1); };
+  const MaterialModel* here =
+      model_.cell_material_of(cell(node.i, g.nx), cell(node.j, g.ny), cell(node.k, g.nz));
+  std::string text = "the motion is largest at the " +
+                     std::string(worst_kind == NodeKind::Corner ? "corner" : "centre") +
+                     " node at " + vec(at_node) + " m";
+  if (here != nullptr) {
+    text += ", in " + here->name + " (v_P = " + num(here->p_wave_speed()) + " m/s)";
+  }
+  text += ", displaced " + sci(displacement) + " m. Likely causes: ";
+  const double share = time_step_.dt / time_step_.limit;
+  if (share > 0.95) {
+    text += "dt = " + sci(time_step_.dt) + " s is " + num(100 * share) +
+            " % of the estimated stability limit " + sci(time_step_.limit) +
+            " s: use a smaller time.fixed_dt or time.safety_factor (0.8); ";
+  }
+  // Once unstable every displacement is huge: the causes come from the model.
+  text +=
+      "an excitation's amplitude far beyond small strains (check its units, m, N or Pa; "
+      "`ldemctl validate` estimates the strain under each load)";
+  double fastest = 0;
+  const MaterialModel* stiffest = nullptr;
+  for (const MaterialModel& m : model_.materials) {
+    if (m.p_wave_speed() > fastest) {
+      fastest = m.p_wave_speed();
+      stiffest = &m;
+    }
+  }
+  if (model_.materials.size() > 1 && stiffest != nullptr) {
+    text += "; the stiffest material, " + stiffest->name + " (v_P = " + num(fastest) +
+            " m/s), sets the limit near 0.6 L / v_P = " + sci(0.6 * lattice_.cell_size / fastest) +
+            " s for the whole lattice: a unit slip in its young_modulus or density makes it far "
+            "stiffer than meant";
+  }
+  return text;
 }
 
 double Simulation::mixed_elastic_energy() const {

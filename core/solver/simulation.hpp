@@ -84,6 +84,10 @@ class Simulation {
   void correct_dissipation(const NodeCoefficients& c, std::size_t slot, double v_old, double v_free,
                            double v_new);
   void absorb_in_dashpots();
+  /// Where and why a run went unstable, for check_stability()'s message: the
+  /// node of largest kinetic energy, its material and displacement, and the
+  /// likely cause from the time step and the materials.
+  std::string instability_diagnosis() const;
 
   const Model& model_;
   Lattice lattice_;

@@ -133,6 +133,16 @@ TEST(ScenarioFile, UnknownFieldIsAnError) {
   EXPECT_TRUE(contains(s.status().message(), "cell_szie")) << s.status().message();
   ASSERT_FALSE(s.status().violations().empty());
   EXPECT_TRUE(s.status().violations()[0].field.starts_with("typo.textproto:4:"));
+  EXPECT_TRUE(contains(s.status().violations()[0].reason, "did you mean \"cell_size\"?"))
+      << s.status().violations()[0].reason;
+}
+
+TEST(ScenarioFile, AnUnknownFieldFarFromAnyListsTheMessagesFields) {
+  const std::string text = "regions {\n  name: \"trench\"\n}\n";
+  const Result<v1::Scenario> s = parse_scenario(text, ScenarioFormat::TextProto, "r.textproto");
+  ASSERT_FALSE(s.ok());
+  EXPECT_TRUE(contains(s.status().message(), "MaterialRegion's fields are material, box, removed"))
+      << s.status().message();
 }
 
 TEST(ScenarioFile, StringForANumberIsAnError) {
@@ -170,6 +180,21 @@ TEST(ScenarioFile, JsonUnknownFieldIsAnError) {
   EXPECT_TRUE(contains(s.status().message(), "domian")) << s.status().message();
   ASSERT_EQ(s.status().violations().size(), 1u);
   EXPECT_EQ(s.status().violations()[0].field, "typo.json");
+  EXPECT_TRUE(contains(s.status().message(), "did you mean \"domain\"?")) << s.status().message();
+}
+
+TEST(ScenarioFile, JsonUnknownFieldsInNestedMessagesGetTheirMessagesHint) {
+  const Result<v1::Scenario> camel = parse_scenario(R"({"domain": {"cellSize": 1, "celsY": 3}})",
+                                                    ScenarioFormat::Json, "camel.json");
+  ASSERT_FALSE(camel.ok());
+  EXPECT_TRUE(contains(camel.status().message(), "did you mean \"cellsY\"?"))
+      << camel.status().message();
+  const Result<v1::Scenario> nested = parse_scenario(
+      R"({"regions": [{"material": "a"}, {"name": "x"}]})", ScenarioFormat::Json, "n.json");
+  ASSERT_FALSE(nested.ok());
+  EXPECT_TRUE(
+      contains(nested.status().message(), "MaterialRegion's fields are material, box, removed"))
+      << nested.status().message();
 }
 
 TEST(ScenarioFile, JsonSyntaxErrorIsAnError) {

@@ -80,7 +80,12 @@ TEST(Validate, SmallValidScenarioGivesTheExpectedDerivedCounts) {
   EXPECT_DOUBLE_EQ(r.highest_frequency, 50);
   EXPECT_NEAR(r.lambda_min, 252.51 / 50, 0.01);
   EXPECT_NEAR(r.cells_per_wavelength, 252.51 / 50 / 0.5, 0.02);
-  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  // A model this small is mostly absorbing layer (the default, clipped to half the depth):
+  // the only warnings say so.
+  EXPECT_FALSE(r.warnings.empty());
+  for (const std::string& w : r.warnings) {
+    EXPECT_NE(w.find("absorbing"), std::string::npos) << w;
+  }
 }
 
 TEST(Validate, CopiesTheScenarioIntoThePlainModel) {
@@ -255,7 +260,10 @@ TEST(Validate, ExcitationWithoutKnownFrequencyWarnsThatLambdaMinIsNotDerived) {
 }
 
 TEST(Validate, ReportIsPrintable) {
-  const Result<Model> m = checked(small_valid());
+  v1::Scenario s = small_valid();  // without its absorbing faces, which warn of their layer
+  s.mutable_boundaries()->set_x_max(v1::BOUNDARY_KIND_FIXED);
+  s.mutable_boundaries()->set_z_min(v1::BOUNDARY_KIND_FIXED);
+  const Result<Model> m = checked(s);
   ASSERT_TRUE(m.ok()) << m.status().to_string();
   const std::string text = format_report(m.value());
   EXPECT_NE(text.find("120 cells, 351 nodes, 1790 bars"), std::string::npos) << text;

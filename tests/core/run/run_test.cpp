@@ -44,7 +44,15 @@ TEST(Run, AStepAboveTheStabilityLimitFailsSoonWithTheReason) {
   ASSERT_FALSE(out.ok());
   EXPECT_EQ(out.status().code(), StatusCode::kFailedPrecondition);
   EXPECT_EQ(out.status().reason(), "NUMERICAL_INSTABILITY");
-  EXPECT_EQ(out.status().message().rfind("unstable: ", 0), 0u) << out.status().message();
+  const std::string& message = out.status().message();
+  EXPECT_EQ(message.rfind("unstable: ", 0), 0u) << message;
+  // Where, and the likely cause: the step is 105 % of the limit.
+  EXPECT_NE(message.find("the motion is largest at the "), std::string::npos) << message;
+  EXPECT_NE(message.find(" node at ("), std::string::npos) << message;
+  EXPECT_NE(message.find("in ground (v_P = 475.69"), std::string::npos) << message;
+  EXPECT_NE(message.find("Likely causes: dt = "), std::string::npos) << message;
+  EXPECT_NE(message.find(" is 105 % of the estimated stability limit"), std::string::npos)
+      << message;
   // Long before the end (and the one energy sample): the invariant is the solver's.
   const double t = failure_time(out.status().message());
   EXPECT_GT(t, 0) << out.status().message();

@@ -88,6 +88,8 @@ TEST(Prepare, TheReportGetsTheTimeStepAndTheLatticesWarningsAfterTheOthers) {
   e->mutable_point_force()->set_axis(v1::AXIS_X);
   s.mutable_materials(0)->set_poisson_ratio(0.3);  // with bars only, a warning validate() gives
   s.mutable_materials(0)->set_poisson_model(v1::POISSON_MODEL_BARS_ONLY);
+  s.mutable_boundaries()->set_x_max(v1::BOUNDARY_KIND_FIXED);  // no layer to warn of
+  s.mutable_boundaries()->set_z_min(v1::BOUNDARY_KIND_FIXED);
   const Model m = validated(s);
   ASSERT_EQ(m.report.warnings.size(), 1u);
   const Result<Prepared> p = prepare(m);

@@ -79,3 +79,10 @@ add_test(NAME deploy.headless_render
           $<TARGET_FILE:ldemctl> ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.headless_render PROPERTIES LABELS client TIMEOUT 120
   SKIP_RETURN_CODE 77)
+
+# docs/tutorial.md as a user runs it: its `# tutorial-step` commands in a
+# temporary directory with this build's ldemctl, the outputs the page shows.
+add_test(NAME docs.tutorial
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/tutorial_test.py
+          $<TARGET_FILE_DIR:ldemctl> ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.tutorial PROPERTIES LABELS client TIMEOUT 300)

@@ -235,7 +235,7 @@ def render(header, decls):
         for o in oneofs:
             names = ", ".join(f"`{f['name']}`" for f in o["fields"])
             text = " ".join(paragraphs(o["comment"]))
-            out += ["", f"oneof `{o['name']}`: at most one of {names}." + (f" {text}" if text else "")]
+            out += ["", f"oneof `{o['name']}`: one of {names}." + (f" {text}" if text else "")]
     return "\n".join(out) + "\n"
 
 

@@ -21,6 +21,8 @@ build_packages=(
   # ldemd: metrics, journald, SHA-256/TLS
   prometheus-cpp-dev libsystemd-dev libssl-dev
   libcli11-dev
+  # ldemctl export: miniSEED
+  libmseed-dev
 )
 other_packages=(
   git hdf5-tools

@@ -18,6 +18,9 @@ foreach(src ${LDEM_TEST_SOURCES})
     target_compile_definitions(${name} PRIVATE LDEMCTL_PATH="$<TARGET_FILE:ldemctl>"
                                                LDEMD_PATH="$<TARGET_FILE:ldemd>")
     add_dependencies(${name} ldemctl ldemd)
+    # export_test reads the miniSEED back with libmseed (client/CMakeLists.txt finds it).
+    target_include_directories(${name} SYSTEM PRIVATE ${LIBMSEED_INCLUDE})
+    target_link_libraries(${name} PRIVATE ${LIBMSEED})
   endif()
   if(rel MATCHES "^server/")
     target_link_libraries(${name} PRIVATE ldem_server)

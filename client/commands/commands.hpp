@@ -22,6 +22,7 @@ struct GlobalOptions {
 void add_run_command(CLI::App& app, const GlobalOptions& global, int& exit_code);
 void add_validate_command(CLI::App& app, const GlobalOptions& global, int& exit_code);
 void add_compare_command(CLI::App& app, const GlobalOptions& global, int& exit_code);
+void add_export_command(CLI::App& app, const GlobalOptions& global, int& exit_code);
 void add_submit_command(CLI::App& app, const GlobalOptions& global, int& exit_code);
 void add_watch_command(CLI::App& app, const GlobalOptions& global, int& exit_code);
 void add_list_command(CLI::App& app, const GlobalOptions& global, int& exit_code);

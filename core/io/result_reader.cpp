@@ -95,7 +95,7 @@ Result<LineRecord> read_line(const fs::path& file, std::string_view line) {
   LineRecord record;
   record.name = std::string(line);
   std::vector<hsize_t> dims;
-  std::vector<double> positions, requested, displacement;
+  std::vector<double> positions, requested, displacement, velocity;
   LDEM_RETURN_IF_ERROR(read_shaped(f, file, group + "/time", {kAnyExtent}, dims, record.time));
   const hsize_t samples = dims[0];
   LDEM_RETURN_IF_ERROR(
@@ -105,17 +105,80 @@ Result<LineRecord> read_line(const fs::path& file, std::string_view line) {
       read_shaped(f, file, group + "/requested_points", {points, 3}, dims, requested));
   LDEM_RETURN_IF_ERROR(
       read_shaped(f, file, group + "/displacement", {samples, points, 3}, dims, displacement));
+  LDEM_RETURN_IF_ERROR(
+      read_shaped(f, file, group + "/velocity", {samples, points, 3}, dims, velocity));
   record.nodes.resize(points);
   for (std::size_t p = 0; p < points; ++p) {
     record.nodes[p].position = {positions[3 * p], positions[3 * p + 1], positions[3 * p + 2]};
     record.nodes[p].requested = {requested[3 * p], requested[3 * p + 1], requested[3 * p + 2]};
   }
   record.displacement.resize(displacement.size() / 3);
+  record.velocity.resize(velocity.size() / 3);
   for (std::size_t i = 0; i < record.displacement.size(); ++i) {
     record.displacement[i] = {displacement[3 * i], displacement[3 * i + 1],
                               displacement[3 * i + 2]};
+    record.velocity[i] = {velocity[3 * i], velocity[3 * i + 1], velocity[3 * i + 2]};
   }
   return record;
+}
+
+Result<ProbeRecord> read_probe(const fs::path& file, std::string_view probe) {
+  if (probe.empty() || probe.find('/') != std::string_view::npos) {
+    return Status(StatusCode::kInvalidArgument,
+                  "probe name \"" + std::string(probe) + "\" must be non-empty and without '/'");
+  }
+  Result<Handle> handle = open(file);
+  if (!handle.ok()) return handle.status();
+  const hid_t f = handle->get();
+  const std::string group = "/probes/" + std::string(probe);
+  if (!hdf5::exists(f, "/probes") || !hdf5::exists(f, group)) {
+    Result<std::vector<std::string>> names = record_names(file, "probes");
+    std::string listed;
+    for (const std::string& name : names.ok() ? names.value() : std::vector<std::string>{}) {
+      listed += (listed.empty() ? "" : ", ") + name;
+    }
+    return about(file, Status(StatusCode::kNotFound,
+                              "has no probe " + std::string(probe) + " (" + group +
+                                  "); its probes: " + (listed.empty() ? "none" : listed)));
+  }
+  ProbeRecord record;
+  record.name = std::string(probe);
+  Result<Handle> g = hdf5::open_group(f, group);
+  if (!g.ok()) return data_loss(file, g.status().message());
+  Result<std::vector<double>> position = hdf5::read_numbers_attribute(g->get(), "position");
+  if (!position.ok() || position->size() != 3) {
+    return data_loss(file, group + " has no 3-vector attribute position");
+  }
+  const std::vector<double>& at = position.value();
+  record.node.position = {at[0], at[1], at[2]};
+  std::vector<hsize_t> dims;
+  LDEM_RETURN_IF_ERROR(read_shaped(f, file, group + "/time", {kAnyExtent}, dims, record.time));
+  const hsize_t samples = dims[0];
+  auto rows = [&](const char* name, std::vector<std::array<double, 3>>& out) -> Status {
+    std::vector<double> values;
+    LDEM_RETURN_IF_ERROR(read_shaped(f, file, group + "/" + name, {samples, 3}, dims, values));
+    out.resize(samples);
+    for (std::size_t i = 0; i < samples; ++i) {
+      out[i] = {values[3 * i], values[3 * i + 1], values[3 * i + 2]};
+    }
+    return {};
+  };
+  LDEM_RETURN_IF_ERROR(rows("displacement", record.displacement));
+  LDEM_RETURN_IF_ERROR(rows("velocity", record.velocity));
+  if (hdf5::exists(f, group + "/acceleration")) {
+    LDEM_RETURN_IF_ERROR(rows("acceleration", record.acceleration));
+  }
+  return record;
+}
+
+Result<std::vector<std::string>> record_names(const fs::path& file, std::string_view group) {
+  Result<Handle> handle = open(file);
+  if (!handle.ok()) return handle.status();
+  const std::string path = "/" + std::string(group);
+  if (!hdf5::exists(handle->get(), path)) return std::vector<std::string>{};
+  Result<Handle> g = hdf5::open_group(handle->get(), path);
+  if (!g.ok()) return data_loss(file, g.status().message());
+  return hdf5::members(g->get());
 }
 
 Result<double> read_model_attribute(const fs::path& file, std::string_view name) {

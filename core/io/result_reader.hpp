@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "common/status.hpp"
 #include "recorders/records.hpp"
@@ -14,7 +15,7 @@ namespace ldem {
 
 /// Reads /lines/<line> of a finished result file into the record the probe
 /// recorder wrote: time, each node's position and requested point, and
-/// displacement (velocity and the node indices are not read).
+/// displacement and velocity (the node indices are not read).
 ///
 /// Errors name the file and the dataset: kNotFound when the file does not
 /// exist or has no such line (the message lists the lines it has);
@@ -24,6 +25,16 @@ namespace ldem {
 /// is turned off on the calling thread. Thread-safe only with a thread-safe
 /// HDF5 build.
 Result<LineRecord> read_line(const std::filesystem::path& file, std::string_view line);
+
+/// Reads /probes/<probe> whole: its node (position, requested point), time,
+/// displacement, velocity and acceleration (empty in files written before it
+/// was recorded). Errors as read_line's; kNotFound lists the probes there are.
+Result<ProbeRecord> read_probe(const std::filesystem::path& file, std::string_view probe);
+
+/// The names of a result file's point probes or line probes (`group` "probes"
+/// or "lines"), in name order; empty when it has none.
+Result<std::vector<std::string>> record_names(const std::filesystem::path& file,
+                                              std::string_view group);
 
 /// Reads one scalar numeric attribute of /model (e.g. "lambda_min", "dt"),
 /// converted to double.

@@ -312,8 +312,10 @@ Status check_records(const RunRecords& records) {
   std::set<std::string> names;
   for (const ProbeRecord& p : records.probes) {
     LDEM_RETURN_IF_ERROR(check_name("probe", p.name, names));
-    if (p.displacement.size() != p.time.size() || p.velocity.size() != p.time.size()) {
-      return invalid("probe " + p.name + ": displacement and velocity need one row per time");
+    if (p.displacement.size() != p.time.size() || p.velocity.size() != p.time.size() ||
+        p.acceleration.size() != p.time.size()) {
+      return invalid("probe " + p.name +
+                     ": displacement, velocity and acceleration need one row per time");
     }
   }
   names.clear();
@@ -373,6 +375,8 @@ Status write_probes(hid_t file, const std::vector<ProbeRecord>& probes) {
         write_dataset(g, "displacement", flat(p.displacement), {n, 3}, "m", Storage::kSeries));
     LDEM_RETURN_IF_ERROR(
         write_dataset(g, "velocity", flat(p.velocity), {n, 3}, "m/s", Storage::kSeries));
+    LDEM_RETURN_IF_ERROR(write_dataset(g, "acceleration", flat(p.acceleration), {n, 3}, "m/s^2",
+                                       Storage::kSeries));
   }
   return {};
 }

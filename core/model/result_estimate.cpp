@@ -39,8 +39,8 @@ std::uint64_t estimate_result_bytes(const Model& model, std::uint64_t steps) {
   const LatticeGrid grid(model.domain.nx, model.domain.ny, model.domain.nz);
   const double probe_samples = samples(o.probe_interval, model.end_time, steps);
   const double energy_samples = samples(o.energy_interval, model.end_time, steps);
-  // time, displacement and velocity (3 + 3) per sample
-  double bytes = double(o.probes.size()) * probe_samples * 7 * kDouble;
+  // time, displacement, velocity and acceleration (3 + 3 + 3) per sample
+  double bytes = double(o.probes.size()) * probe_samples * 10 * kDouble;
   for (const LineProbeModel& line : o.lines) {
     bytes += probe_samples * (1 + double(line.count) * 6) * kDouble;
     bytes += double(line.count) * (6 * kDouble + 1 + 3 * 4);  // positions, node ids

@@ -57,6 +57,11 @@ Status ProbeRecorder::after_step(const Simulation& sim, bool /*last_step*/) {
                  0.5 * (node.v_old[2] + s.v[2][node.slot])});
   };
   for (ProbeRecord& p : probes_) {
+    const Watched& node = watched_[w];
+    const NodeState& s = sim.state().nodes(node.kind);
+    p.acceleration.push_back({(s.v[0][node.slot] - node.v_old[0]) / sim.dt(),
+                              (s.v[1][node.slot] - node.v_old[1]) / sim.dt(),
+                              (s.v[2][node.slot] - node.v_old[2]) / sim.dt()});
     p.time.push_back(t);
     sample(p.displacement, p.velocity);
   }
@@ -77,6 +82,7 @@ void ProbeRecorder::save(CheckpointWriter& out) const {
     out.put(prefix + "time", probes_[i].time);
     out.put(prefix + "displacement", probes_[i].displacement);
     out.put(prefix + "velocity", probes_[i].velocity);
+    out.put(prefix + "acceleration", probes_[i].acceleration);
   }
   for (std::size_t i = 0; i < lines_.size(); ++i) {
     const std::string prefix = "lines/" + std::to_string(i) + "/";
@@ -104,6 +110,7 @@ void ProbeRecorder::restore(CheckpointReader& in) {
     in.read(prefix + "time", probes_[i].time);
     in.read(prefix + "displacement", probes_[i].displacement);
     in.read(prefix + "velocity", probes_[i].velocity);
+    in.read(prefix + "acceleration", probes_[i].acceleration);
   }
   for (std::size_t i = 0; i < lines_.size(); ++i) {
     const std::string prefix = "lines/" + std::to_string(i) + "/";

@@ -60,11 +60,12 @@ struct ProbeRecord {
   RecordedNode node;
   std::vector<double> time;
   std::vector<std::array<double, 3>> displacement, velocity;
+  /// (v^{n+1/2} - v^{n-1/2}) / dt: the scheme's own acceleration at t_n.
+  std::vector<std::array<double, 3>> acceleration;
 };
 
 /// Histories along a line: `nodes.size()` points, per sample all points;
-/// displacement[s * nodes.size() + p] is point p at sample s. Read back from
-/// a result file (io/result_reader) it has no velocity.
+/// displacement[s * nodes.size() + p] is point p at sample s.
 struct LineRecord {
   std::string name;
   std::vector<RecordedNode> nodes;

@@ -76,8 +76,24 @@ class ResultReader : public ::testing::Test {
       std::vector<double> displacement;
       for (hsize_t i = 0; i < 2 * displacement_points * 3; ++i) displacement.push_back(1e-6 * i);
       write_doubles(line, "displacement", displacement, {2, displacement_points, 3});
+      for (double& v : displacement) v *= -1e3;
+      write_doubles(line, "velocity", displacement, {2, displacement_points, 3});
       H5Gclose(line);
       H5Gclose(lines);
+      // Probe A as the recorder writes it; "old" as files before acceleration was recorded.
+      const hid_t probes = H5Gcreate2(file, "probes", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      for (const char* name : {"A", "old"}) {
+        const hid_t probe = H5Gcreate2(probes, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        write_attribute<double>(probe, "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                                {4.75, 0.25, 2.75});
+        write_doubles(probe, "time", {0.0, 0.001}, {2});
+        write_doubles(probe, "displacement", {1, 2, 3, 4, 5, 6}, {2, 3});
+        write_doubles(probe, "velocity", {-1, -2, -3, -4, -5, -6}, {2, 3});
+        if (std::string(name) == "A")
+          write_doubles(probe, "acceleration", {7, 8, 9, 10, 11, 12}, {2, 3});
+        H5Gclose(probe);
+      }
+      H5Gclose(probes);
     }
     H5Fclose(file);
     return path;
@@ -99,7 +115,35 @@ TEST_F(ResultReader, ALineReadsBackAsItsRecord) {
   // Sample 1, point 2: row 1 * 3 + 2 = 5, values 15..17 micrometres.
   EXPECT_EQ(line->displacement[5][0], 1e-6 * 15);
   EXPECT_EQ(line->displacement[5][2], 1e-6 * 17);
-  EXPECT_TRUE(line->velocity.empty());
+  ASSERT_EQ(line->velocity.size(), 6u);
+  EXPECT_EQ(line->velocity[5][2], -1e-3 * 17);
+}
+
+TEST_F(ResultReader, AProbeReadsBackWholeAndAnOlderOneWithoutAcceleration) {
+  const fs::path file = make_file("a.h5");
+  const Result<ProbeRecord> a = read_probe(file, "A");
+  ASSERT_TRUE(a.ok()) << a.status().to_string();
+  EXPECT_EQ(a->node.position.x, 4.75);
+  EXPECT_EQ(a->time, (std::vector<double>{0.0, 0.001}));
+  ASSERT_EQ(a->displacement.size(), 2u);
+  EXPECT_EQ(a->displacement[1][2], 6);
+  EXPECT_EQ(a->velocity[1][0], -4);
+  ASSERT_EQ(a->acceleration.size(), 2u);
+  EXPECT_EQ(a->acceleration[0][1], 8);
+  const Result<ProbeRecord> old = read_probe(file, "old");
+  ASSERT_TRUE(old.ok()) << old.status().to_string();
+  EXPECT_TRUE(old->acceleration.empty());
+  const Result<ProbeRecord> missing = read_probe(file, "B");
+  EXPECT_EQ(missing.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(missing.status().message().find("has no probe B (/probes/B); its probes: A, old"),
+            std::string::npos)
+      << missing.status().message();
+  const Result<std::vector<std::string>> names = record_names(file, "probes");
+  ASSERT_TRUE(names.ok());
+  EXPECT_EQ(names.value(), (std::vector<std::string>{"A", "old"}));
+  const Result<std::vector<std::string>> none = record_names(make_file("b.h5", false), "probes");
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none->empty());
 }
 
 TEST_F(ResultReader, AMissingLineListsTheLinesThereAre) {

@@ -222,6 +222,7 @@ RunRecords make_records(const Lattice& lattice) {
     probe.time.push_back(1e-5 * n);
     probe.displacement.push_back({0.1 * n, 0.2 * n, 0.3 * n});
     probe.velocity.push_back({-1.0 * n, -2.0 * n, -3.0 * n});
+    probe.acceleration.push_back({5.0 * n, 6.0 * n, 7.0 * n});
   }
   records.probes.push_back(probe);
 
@@ -405,6 +406,8 @@ TEST_F(ResultWriterTest, WrittenValuesReadBackEqualWithTheirShapesAndUnits) {
   EXPECT_EQ(read_doubles(file, "/probes/receiver/velocity"), flat(p.velocity));
   EXPECT_EQ(units(file, "/probes/receiver/displacement"), "m");
   EXPECT_EQ(units(file, "/probes/receiver/velocity"), "m/s");
+  EXPECT_EQ(read_doubles(file, "/probes/receiver/acceleration"), flat(p.acceleration));
+  EXPECT_EQ(units(file, "/probes/receiver/acceleration"), "m/s^2");
   EXPECT_TRUE(is_chunked_and_deflated(file, "/probes/receiver/velocity"));
 
   // Line.

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <string>
 
@@ -69,6 +71,35 @@ TEST(Run, TheSameModelAtItsOwnStepCompletes) {
   const Result<RunOutcome> out = run(request, quiet);
   ASSERT_TRUE(out.ok()) << out.status().to_string();
   EXPECT_GT(out->info.steps, Simulation::kStabilityCheckInterval);
+}
+
+// The probe's acceleration is the scheme's own, a^n = (v^{n+1/2} - v^{n-1/2}) / dt, and
+// leapfrog's v^{n+1/2} = (u^{n+1} - u^n) / dt makes that the second difference of the
+// recorded displacement (u^{n+1} - 2 u^n + u^{n-1}) / dt^2, to round-off.
+TEST(Run, AProbesAccelerationIsTheSecondDifferenceOfItsDisplacement) {
+  Model m = pushed_block();
+  m.end_time = 0.05;
+  m.outputs.energy_interval = m.end_time;
+  m.outputs.probes.push_back({"top", {1.5, 1.0, 2.5}});
+  RunObserver quiet;
+  RunRequest request;
+  request.model = &m;
+  const Result<RunOutcome> out = run(request, quiet);
+  ASSERT_TRUE(out.ok()) << out.status().to_string();
+  const ProbeRecord& p = out->records.probes.at(0);
+  ASSERT_EQ(p.acceleration.size(), p.time.size());
+  const double dt = out->info.dt;
+  double peak = 0, worst = 0;
+  for (std::size_t n = 1; n + 1 < p.time.size(); ++n) {
+    const double second_difference =
+        (p.displacement[n + 1][2] - 2 * p.displacement[n][2] + p.displacement[n - 1][2]) /
+        (dt * dt);
+    peak = std::max(peak, std::abs(p.acceleration[n][2]));
+    worst = std::max(worst, std::abs(p.acceleration[n][2] - second_difference));
+  }
+  ASSERT_GT(peak, 0);
+  // u ~ 1e-6 m over dt^2 ~ 4e-7 s^2: the difference loses ~1e-16 u / dt^2 per term.
+  EXPECT_LT(worst, 1e-6 * peak) << "peak " << peak;
 }
 
 }  // namespace

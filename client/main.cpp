@@ -6,9 +6,12 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <new>
+#include <string>
+#include <vector>
 
 #include "commands/commands.hpp"
 #include "commands/info.hpp"
+#include "common/nearest_name.hpp"
 #include "exit_codes.hpp"
 
 namespace {
@@ -57,6 +60,20 @@ void add_global_options(CLI::App& app, ldem::cli::GlobalOptions& global) {
       ->group(server);
 }
 
+// `ldemctl bogus`: say so and name the nearest command, as git does.
+std::string unknown_command(const CLI::App& app, const std::string& name) {
+  std::vector<std::string> commands;
+  std::string listed;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    commands.push_back(sub->get_name());
+    listed += (listed.empty() ? "" : ", ") + sub->get_name();
+  }
+  const auto nearest = ldem::nearest_name(name, commands);
+  return "error: unknown command \"" + name + "\"" +
+         (nearest ? "; did you mean \"" + *nearest + "\"?" : "") + "\nCommands: " + listed +
+         "\nRun ldemctl --help for more information.\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -69,6 +86,17 @@ int main(int argc, char** argv) {
                          "  ldemctl run examples/sim1.textproto -o results/sim1.h5\n\n") +
              kExitCodeHelp);
   app.require_subcommand(1);
+  // Usage errors start with "error:", like every other error ldemctl prints.
+  app.failure_message([](const CLI::App* root, const CLI::Error& e) {
+    // The help to point at is that of the command being parsed.
+    std::string command = "ldemctl";
+    for (const CLI::App* sub = root; !sub->get_subcommands().empty();) {
+      sub = sub->get_subcommands().front();
+      command += " " + sub->get_name();
+    }
+    return "error: " + std::string(e.what()) + "\nRun " + command +
+           " --help for more information.\n";
+  });
   app.fallthrough();
   app.set_version_flag("--version", LDEM_VERSION);
   GlobalOptions global;
@@ -92,6 +120,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    const std::vector<std::string> rest = app.remaining();
+    if (!rest.empty() && app.get_subcommands().empty() && rest.front().front() != '-') {
+      std::fputs(unknown_command(app, rest.front()).c_str(), stderr);
+      return kExitUsage;
+    }
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
   } catch (const std::bad_alloc&) {

@@ -6,6 +6,7 @@
 #include "commands/watch.hpp"
 #include "exit_codes.hpp"
 #include "remote/job_format.hpp"
+#include "remote/job_id.hpp"
 #include "remote/remote_command.hpp"
 
 namespace ldem::cli {
@@ -25,11 +26,12 @@ void add_cancel_command(CLI::App& app, const GlobalOptions& global, int& exit_co
       "A queued job is CANCELLED at once; a running one stops within about a second.\n"
       "Cancelling a job that has already ended is an error (exit 1).\n\n"
       "Examples:\n  ldemctl cancel 7f3c2a1e\n  ldemctl cancel 7f3c2a1e --wait");
-  cmd->add_option("job", options->job_id, "Job id")->required();
+  cmd->add_option("job", options->job_id, "Job id, or any unique prefix of it")->required();
   cmd->add_flag("--wait", options->wait, "Wait until the job has stopped");
   cmd->callback([options, &global, &exit_code] {
     auto connection = connect(global, exit_code);
     if (!connection) return;
+    if (!resolve_job_id(*connection, options->job_id, global, exit_code)) return;
     auto context = connection->unary_context();
     v1::CancelJobRequest request;
     request.set_job_id(options->job_id);

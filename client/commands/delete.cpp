@@ -5,6 +5,7 @@
 #include "commands/scenario_input.hpp"
 #include "common/json.hpp"
 #include "exit_codes.hpp"
+#include "remote/job_id.hpp"
 #include "remote/remote_command.hpp"
 
 namespace ldem::cli {
@@ -15,10 +16,11 @@ void add_delete_command(CLI::App& app, const GlobalOptions& global, int& exit_co
       "delete", "Delete a job and its result file from the server (cancels it first)");
   cmd->alias("rm");
   cmd->footer("Example:\n  ldemctl delete 7f3c2a1e");
-  cmd->add_option("job", *job_id, "Job id")->required();
+  cmd->add_option("job", *job_id, "Job id, or any unique prefix of it")->required();
   cmd->callback([job_id, &global, &exit_code] {
     auto connection = connect(global, exit_code);
     if (!connection) return;
+    if (!resolve_job_id(*connection, *job_id, global, exit_code)) return;
     auto context = connection->unary_context();
     v1::DeleteJobRequest request;
     request.set_job_id(*job_id);

@@ -2,6 +2,7 @@
 // `ldemctl fetch JOB [-o FILE]`: download a job's result, resumable, checked.
 #include "commands/watch.hpp"
 #include "exit_codes.hpp"
+#include "remote/job_id.hpp"
 #include "remote/remote_command.hpp"
 
 namespace ldem::cli {
@@ -26,7 +27,7 @@ void add_fetch_command(CLI::App& app, const GlobalOptions& global, int& exit_cod
       "  ldemctl fetch 7f3c2a1e                  # ./<scenario name>.h5\n"
       "  ldemctl fetch 7f3c2a1e -o results/\n"
       "  ldemctl fetch 7f3c2a1e -o results/sim1.h5");
-  cmd->add_option("job", options->job_id, "Job id")->required();
+  cmd->add_option("job", options->job_id, "Job id, or any unique prefix of it")->required();
   cmd->add_option("-o,--output", options->output,
                   "File to write, or a directory to write <scenario name>.h5 into")
       ->type_name("FILE|DIR");
@@ -42,6 +43,7 @@ void add_fetch_command(CLI::App& app, const GlobalOptions& global, int& exit_cod
     }
     auto connection = connect(global, exit_code);
     if (!connection) return;
+    if (!resolve_job_id(*connection, options->job_id, global, exit_code)) return;
     auto context = connection->unary_context();
     v1::GetJobRequest request;
     request.set_job_id(options->job_id);

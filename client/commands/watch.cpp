@@ -10,6 +10,7 @@
 #include "exit_codes.hpp"
 #include "remote/job_follower.hpp"
 #include "remote/job_format.hpp"
+#include "remote/job_id.hpp"
 #include "remote/remote_command.hpp"
 #include "remote/result_download.hpp"
 #include "render/job_event_display.hpp"
@@ -146,7 +147,7 @@ void add_watch_command(CLI::App& app, const GlobalOptions& global, int& exit_cod
       "each event as one line of JSON. Reconnects by itself when the daemon restarts, without\n"
       "losing events. Exit 0 when the job SUCCEEDED, 5 FAILED, 6 CANCELLED.\n\n"
       "Example:\n  ldemctl watch 7f3c2a1e --fetch results/");
-  cmd->add_option("job", options->job_id, "Job id")->required();
+  cmd->add_option("job", options->job_id, "Job id, or any unique prefix of it")->required();
   add_watch_options(*cmd, *options);
   cmd->add_option("--from-sequence", options->from_sequence,
                   "Start at this event (events are numbered 1, 2, ...)")
@@ -154,6 +155,7 @@ void add_watch_command(CLI::App& app, const GlobalOptions& global, int& exit_cod
   cmd->callback([options, &global, &exit_code] {
     auto connection = connect(global, exit_code);
     if (!connection) return;
+    if (!resolve_job_id(*connection, options->job_id, global, exit_code)) return;
     exit_code = watch_job(*connection, *options, global);
   });
 }

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "common/nearest_name.hpp"
+#include "io/stations_file.hpp"
 
 namespace ldem {
 namespace {
@@ -255,7 +256,10 @@ Result<v1::Scenario> load_scenario(const std::filesystem::path& path) {
                   path.string() + ": longer than " + std::to_string(kMaxScenarioFileBytes >> 20) +
                       " MiB; a scenario is a few KiB (is this the right file?)");
   }
-  return parse_scenario(text, format.value(), path.string());
+  Result<v1::Scenario> scenario = parse_scenario(text, format.value(), path.string());
+  if (!scenario.ok()) return scenario;
+  LDEM_RETURN_IF_ERROR(resolve_stations_file(scenario.value(), path.parent_path()));
+  return scenario;
 }
 
 std::string to_text(const v1::Scenario& scenario) {

@@ -39,7 +39,9 @@ Result<ScenarioFormat> scenario_format_for(const std::filesystem::path& path);
 /// (scenario_format_for). A file that does not exist gives kNotFound, one that
 /// cannot be read (a directory, no permission, an I/O error) kUnavailable;
 /// both name the path; one longer than kMaxScenarioFileBytes (or a device
-/// that never ends) kInvalidArgument, read no further than that.
+/// that never ends) kInvalidArgument, read no further than that. The
+/// receivers of `outputs.stations_file` are added to its probes
+/// (io/stations_file.hpp), so the scenario returned has none.
 Result<v1::Scenario> load_scenario(const std::filesystem::path& path);
 
 /// The largest scenario file read: the daemon's default request limit.

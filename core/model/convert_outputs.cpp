@@ -36,6 +36,12 @@ void convert_outputs(Conversion& c) {
   if (c.non_negative("outputs.energy_interval", o.energy_interval())) {
     m.energy_interval = o.energy_interval() > 0 ? o.energy_interval() : c.model.end_time / 1000;
   }
+  if (!o.stations_file().empty()) {
+    c.add("outputs.stations_file",
+          "is read where the scenario file is (ldemctl adds its receivers to the probes before "
+          "it sends the scenario); the daemon reads no files, got " +
+              quoted(o.stations_file()));
+  }
   c.non_negative("outputs.probe_interval", o.probe_interval());
   m.probe_interval = o.probe_interval();
   std::map<std::string, std::string> names;  // name -> field path of its first use

@@ -96,6 +96,20 @@ TEST_F(LdemctlTest, MissingScenarioExitsSevenAndBadFlagsExitTwo) {
   EXPECT_EQ(run_ldemctl("frobnicate").exit_code, 2);
 }
 
+TEST_F(LdemctlTest, UsageErrorsSayErrorAndAnUnknownCommandGetsTheNearest) {
+  Outcome o = run_ldemctl("sbumit x.textproto");
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(o.output.rfind("error: unknown command \"sbumit\"; did you mean \"submit\"?", 0), 0u)
+      << o.output;
+  EXPECT_NE(o.output.find("Commands: submit, watch"), std::string::npos) << o.output;
+  o = run_ldemctl("frobnicate");
+  EXPECT_EQ(o.output.find("did you mean"), std::string::npos) << o.output;
+  o = run_ldemctl("run");
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(o.output.rfind("error: ", 0), 0u) << o.output;
+  EXPECT_NE(o.output.find("Run ldemctl run --help"), std::string::npos) << o.output;
+}
+
 TEST_F(LdemctlTest, ValidateJsonIsOneObjectWithTheDerivedCounts) {
   const Outcome o = run_ldemctl("--format json validate " + std::string(LDEM_TEST_DATA_DIR) +
                                 "/small_valid.textproto");

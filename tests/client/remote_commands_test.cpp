@@ -4,9 +4,11 @@
 // parsed, and the exit code of each documented situation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "client/ldemd_fixture.hpp"
 
@@ -326,6 +328,41 @@ TEST_F(RemoteCommands, StoppedDaemonExitsFourSayingWhereItTried) {
   ::unsetenv("LDEM_SERVER");
   EXPECT_EQ(env.exit_code, 4);
   EXPECT_NE(env.err.find(daemon.address() + " (from LDEM_SERVER)"), std::string::npos) << env.err;
+}
+
+TEST_F(RemoteCommands, JobsAreFoundByAnyUniquePrefixOfTheirId) {
+  start_daemon();
+  // 17 ids over 16 hex digits: at least two share their first one. Take the neighbours (in
+  // sorted order) that share the longest prefix, so that few others share it.
+  std::vector<std::string> ids;
+  for (int i = 0; i < 17; ++i) ids.push_back(submit(scenario()));
+  std::sort(ids.begin(), ids.end());
+  auto shared = [&](std::size_t a, std::size_t b) {
+    std::size_t n = 0;
+    while (n < ids[a].size() && ids[a][n] == ids[b][n]) ++n;
+    return n;
+  };
+  std::size_t pair = 0;
+  for (std::size_t i = 1; i + 1 < ids.size(); ++i) {
+    if (shared(i, i + 1) > shared(pair, pair + 1)) pair = i;
+  }
+  const std::size_t common = shared(pair, pair + 1);
+  ASSERT_GT(common, 0u);
+  // One past the most it shares with either neighbour: unique to it.
+  const std::size_t unique = std::max(common, pair > 0 ? shared(pair - 1, pair) : 0);
+  const std::string prefix = ids[pair].substr(0, unique + 1);
+  const Captured got = ldemctl("get -o json " + prefix);
+  ASSERT_EQ(got.exit_code, 0) << got.out << got.err;
+  EXPECT_EQ(field(parse_json(got.out), "job_id").string_value(), ids[pair]);
+  const Captured ambiguous = ldemctl("get " + ids[pair].substr(0, common));
+  EXPECT_EQ(ambiguous.exit_code, 2) << ambiguous.err;
+  EXPECT_NE(ambiguous.err.find("is ambiguous"), std::string::npos) << ambiguous.err;
+  EXPECT_NE(ambiguous.err.find(ids[pair]), std::string::npos) << ambiguous.err;
+  EXPECT_NE(ambiguous.err.find(ids[pair + 1]), std::string::npos) << ambiguous.err;
+  const Captured none = ldemctl("cancel 0123456789abcdef0123456789abcde");  // 31 digits
+  EXPECT_EQ(none.exit_code, 7) << none.err;
+  EXPECT_NE(none.err.find("no job of yours has an id starting with"), std::string::npos)
+      << none.err;
 }
 
 TEST_F(RemoteCommands, BadCommandLinesExitTwo) {

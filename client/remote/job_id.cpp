@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "remote/job_id.hpp"
+
+#include <vector>
+
+#include "exit_codes.hpp"
+#include "remote/remote_command.hpp"
+
+namespace ldem::cli {
+
+bool resolve_job_id(Connection& connection, std::string& job_id, const GlobalOptions& global,
+                    int& exit_code) {
+  if (job_id.size() >= kJobIdLength || job_id.empty()) return true;
+  std::vector<std::string> matches;
+  v1::ListJobsRequest request;
+  request.set_page_size(1000);
+  do {
+    auto context = connection.unary_context();
+    v1::ListJobsResponse page;
+    const grpc::Status status = connection.jobs().ListJobs(context.get(), request, &page);
+    if (!status.ok()) {
+      report(connection.explain(status, *context), global, exit_code);
+      return false;
+    }
+    for (const v1::Job& job : page.jobs()) {
+      if (job.job_id().rfind(job_id, 0) == 0) matches.push_back(job.job_id());
+    }
+    request.set_page_token(page.next_page_token());
+  } while (!request.page_token().empty() && matches.size() < 6);
+  if (matches.size() == 1) {
+    job_id = matches.front();
+    return true;
+  }
+  RemoteError error;
+  if (matches.empty()) {
+    error.exit_code = kExitNotFound;
+    error.code = "NOT_FOUND";
+    error.message = "no job of yours has an id starting with " + job_id;
+  } else {
+    error.exit_code = kExitUsage;
+    error.code = "INVALID_ARGUMENT";
+    error.message =
+        "job id prefix " + job_id + " is ambiguous: it starts " +
+        (matches.size() > 5 ? "more than 5 ids" : std::to_string(matches.size()) + " ids") + " (";
+    for (std::size_t i = 0; i < matches.size() && i < 5; ++i)
+      error.message += (i ? ", " : "") + matches[i];
+    error.message += "); give more of it";
+  }
+  report(error, global, exit_code);
+  return false;
+}
+
+}  // namespace ldem::cli

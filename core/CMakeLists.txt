@@ -7,7 +7,7 @@ target_include_directories(ldem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(ldem_core PUBLIC LDEM_VERSION="${PROJECT_VERSION}" ${HDF5_DEFINITIONS})
 target_link_libraries(ldem_core
   PUBLIC ldem_proto OpenMP::OpenMP_CXX Eigen3::Eigen spdlog::spdlog
-  PRIVATE ${HDF5_C_LIBRARIES} OpenSSL::Crypto)
+  PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_C_HL_LIBRARIES} OpenSSL::Crypto)
 # The damage update and the damaged force sweep select between branches (law
 # branches that may divide by zero when not taken; the secant or the intact
 # stiffness); without trapping math GCC evaluates both and vectorises the loops

@@ -40,6 +40,8 @@ other_packages=(
   python3-h5py python3-numpy python3-matplotlib python3-grpcio python3-protobuf
   # the Python package python/ldem: results as xarray objects, compare as a DataFrame
   python3-xarray python3-pandas
+  # netCDF-4 reading of the result files' dimension scales (tests/python/test_results.py)
+  python3-h5netcdf
   # its install test: pip into a venv over these packages
   python3-venv python3-pip
 )

@@ -8,6 +8,7 @@
 #include "commands/scenario_input.hpp"
 #include "common/json.hpp"
 #include "exit_codes.hpp"
+#include "io/xdmf_sidecar.hpp"
 #include "remote/job_follower.hpp"
 #include "remote/job_format.hpp"
 #include "remote/job_id.hpp"
@@ -117,16 +118,24 @@ int fetch_result(Connection& connection, const v1::Job& job, const std::string& 
     return exit_code;
   }
   const Download& d = *result.download;
+  // The sidecar that opens the result in ParaView, written here from the
+  // verified file (the server's copy names its own directory's file).
+  const Status sidecar = write_xdmf_sidecar(d.path);
+  if (!sidecar.ok()) {
+    std::fprintf(stderr, "warning: no XDMF sidecar: %s\n", sidecar.message().c_str());
+  }
   if (global.json()) {
-    const std::string json = JsonObject()
-                                 .boolean("ok", true)
-                                 .string("job_id", job.job_id())
-                                 .string("path", d.path.string())
-                                 .integer("size_bytes", d.size_bytes)
-                                 .string("sha256", d.sha256)
-                                 .integer("resumed_from", d.resumed_from)
-                                 .number("wall_seconds", d.wall_seconds, "%.6g")
-                                 .str();
+    const std::string json =
+        JsonObject()
+            .boolean("ok", true)
+            .string("job_id", job.job_id())
+            .string("path", d.path.string())
+            .integer("size_bytes", d.size_bytes)
+            .string("sha256", d.sha256)
+            .integer("resumed_from", d.resumed_from)
+            .number("wall_seconds", d.wall_seconds, "%.6g")
+            .string("xdmf", sidecar.ok() ? xdmf_sidecar_path(d.path).string() : "")
+            .str();
     std::printf("%s\n", json.c_str());
   } else if (!global.quiet) {
     std::fprintf(
@@ -134,6 +143,9 @@ int fetch_result(Connection& connection, const v1::Job& job, const std::string& 
         format_bytes(double(d.size_bytes)).c_str(),
         d.resumed_from ? (", resumed at byte " + std::to_string(d.resumed_from)).c_str() : "",
         d.replaced ? ", replacing the file that was there" : "");
+    if (sidecar.ok()) {
+      std::fprintf(stderr, "wrote %s (open it in ParaView)\n", xdmf_sidecar_path(d.path).c_str());
+    }
   }
   return kExitOk;
 }

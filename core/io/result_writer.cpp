@@ -6,6 +6,7 @@
 
 #include "common/atomic_file.hpp"
 #include "io/derived_writer.hpp"
+#include "io/dimension_scales.hpp"
 #include "io/hdf5_access.hpp"
 
 #include <hdf5.h>
@@ -15,6 +16,7 @@
 #include <array>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <set>
@@ -375,8 +377,13 @@ Status write_probes(hid_t file, const std::vector<ProbeRecord>& probes) {
         write_dataset(g, "displacement", flat(p.displacement), {n, 3}, "m", Storage::kSeries));
     LDEM_RETURN_IF_ERROR(
         write_dataset(g, "velocity", flat(p.velocity), {n, 3}, "m/s", Storage::kSeries));
-    LDEM_RETURN_IF_ERROR(write_dataset(g, "acceleration", flat(p.acceleration), {n, 3}, "m/s^2",
-                                       Storage::kSeries));
+    LDEM_RETURN_IF_ERROR(
+        write_dataset(g, "acceleration", flat(p.acceleration), {n, 3}, "m/s^2", Storage::kSeries));
+    LDEM_RETURN_IF_ERROR(hdf5::write_strings(g, "component", {"x", "y", "z"}));
+    LDEM_RETURN_IF_ERROR(
+        hdf5::attach_scale(g, "time", {{"displacement", 0}, {"velocity", 0}, {"acceleration", 0}}));
+    LDEM_RETURN_IF_ERROR(hdf5::attach_scale(
+        g, "component", {{"displacement", 1}, {"velocity", 1}, {"acceleration", 1}}));
   }
   return {};
 }
@@ -416,6 +423,30 @@ Status write_lines(hid_t file, const std::vector<LineRecord>& lines) {
                                        Storage::kSeries));
     LDEM_RETURN_IF_ERROR(
         write_dataset(g, "velocity", flat(l.velocity), {n, points, 3}, "m/s", Storage::kSeries));
+    // The distance of each requested point from the first: the line's own axis.
+    std::vector<double> distance;
+    for (const RecordedNode& node : l.nodes) {
+      const Vec3& a = l.nodes.front().requested;
+      const Vec3& b = node.requested;
+      distance.push_back(std::hypot(b.x - a.x, b.y - a.y, b.z - a.z));
+    }
+    LDEM_RETURN_IF_ERROR(
+        write_dataset(g, "distance", distance.data(), {points}, "m", Storage::kContiguous));
+    LDEM_RETURN_IF_ERROR(hdf5::write_strings(g, "component", {"x", "y", "z"}));
+    LDEM_RETURN_IF_ERROR(hdf5::attach_scale(g, "time", {{"displacement", 0}, {"velocity", 0}}));
+    LDEM_RETURN_IF_ERROR(hdf5::attach_scale(g, "distance",
+                                            {{"displacement", 1},
+                                             {"velocity", 1},
+                                             {"positions", 0},
+                                             {"requested_points", 0},
+                                             {"node_kind", 0},
+                                             {"node_index", 0}}));
+    LDEM_RETURN_IF_ERROR(hdf5::attach_scale(g, "component",
+                                            {{"displacement", 2},
+                                             {"velocity", 2},
+                                             {"positions", 1},
+                                             {"requested_points", 1},
+                                             {"node_index", 1}}));
   }
   return {};
 }

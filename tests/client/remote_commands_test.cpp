@@ -75,6 +75,11 @@ TEST_F(RemoteCommands, SubmitWatchFetchDownloadsTheVerifiedResult) {
   EXPECT_EQ(field(result, "size_bytes").string_value(), std::to_string(fs::file_size(file)));
   const Captured sum = ldem::testing::run_shell("sha256sum " + file.string(), dir_);
   EXPECT_EQ(sum.out.substr(0, 64), field(result, "sha256").string_value());
+  // Beside it, the XDMF sidecar that opens it in ParaView, naming it by its file name.
+  const fs::path sidecar = out / "small_valid.xmf";
+  ASSERT_TRUE(fs::exists(sidecar)) << c.err;
+  EXPECT_NE(file_bytes(sidecar).find("small_valid.h5:/snapshots/"), std::string::npos);
+  EXPECT_NE(c.err.find("wrote " + sidecar.string()), std::string::npos) << c.err;
 }
 
 TEST_F(RemoteCommands, ListAndGetPrintEveryJobAsTableAndJson) {

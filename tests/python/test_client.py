@@ -452,7 +452,9 @@ class StoppingServerTest(unittest.TestCase):
     def test_ldemctl_says_the_server_was_stopping(self):
         from fixture import LDEMCTL
         self.cancel_first = 1000
-        ran = self.subprocess.run([LDEMCTL, "--server", self.address, "get", "j1"],
+        # A whole id (32 hex digits): a shorter one is a prefix that ldemctl would look up
+        # with ListJobs, which this server does not have.
+        ran = self.subprocess.run([LDEMCTL, "--server", self.address, "get", "0" * 32],
                                   capture_output=True, text=True, env=self.env, timeout=60)
         self.assertEqual(ran.returncode, 4, ran.stderr)
         self.assertIn("ended the call as it was stopping", ran.stderr)

@@ -84,6 +84,19 @@ class ResultFiles(unittest.TestCase):
             self.res.probe("B")
         self.assertIn("have: A", str(caught.exception))
 
+    def test_netcdf_readers_see_named_dimensions_with_coordinates(self):
+        # The HDF5 dimension scales: xarray through h5netcdf (no ldem code) names every axis.
+        import xarray as xr
+        with xr.open_dataset(self.small, group="probes/A", engine="h5netcdf") as probe:
+            self.assertEqual(probe.acceleration.dims, ("time", "component"))
+            self.assertEqual(list(probe.component.values), ["x", "y", "z"])
+            np.testing.assert_array_equal(probe.time.values, self.h5["probes/A/time"][()])
+        with xr.open_dataset(self.small, group="lines/surface", engine="h5netcdf") as line:
+            self.assertEqual(line.displacement.dims, ("time", "distance", "component"))
+            self.assertEqual(line.positions.dims, ("distance", "component"))
+            self.assertFalse([d for d in line.dims if d.startswith("phony")], line.dims)
+            np.testing.assert_allclose(line.distance.values, np.arange(9) * 0.5)
+
     def test_line_and_its_peak(self):
         line = self.res.line("surface")
         g = self.h5["lines/surface"]

@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <hdf5_hl.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -259,6 +261,23 @@ RunInfo make_info() {
   return info;
 }
 
+// The name of the dimension scale attached to dimension `dim` of a dataset,
+// "" when none is.
+std::string scale_of(hid_t file, const std::string& dataset, unsigned dim) {
+  Id d{H5Dopen2(file, dataset.c_str(), H5P_DEFAULT), H5Dclose};
+  std::string name;
+  H5DSiterate_scales(
+      d, dim, nullptr,
+      [](hid_t, unsigned, hid_t scale, void* out) -> herr_t {
+        char text[64] = {};
+        H5DSget_scale_name(scale, text, sizeof text);
+        *static_cast<std::string*>(out) = text;
+        return 1;
+      },
+      &name);
+  return name;
+}
+
 class ResultWriterTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -427,6 +446,19 @@ TEST_F(ResultWriterTest, WrittenValuesReadBackEqualWithTheirShapesAndUnits) {
   EXPECT_EQ(read_doubles(file, "/lines/surface/velocity"), flat(l.velocity));
   EXPECT_EQ(units(file, "/lines/surface/node_kind"), "1");
   EXPECT_EQ(units(file, "/lines/surface/velocity"), "m/s");
+  const std::vector<double> distance = read_doubles(file, "/lines/surface/distance");
+  ASSERT_EQ(distance.size(), 3u);
+  EXPECT_EQ(distance[0], 0.0);
+  EXPECT_NEAR(distance[1], std::sqrt(0.3 * 0.3 + 0.2 * 0.2 + 0.2 * 0.2), 1e-15);
+  EXPECT_NEAR(distance[2], std::sqrt(1.0 + 0.5 * 0.5), 1e-15);
+
+  // Dimension scales: every axis of the series is a named coordinate.
+  EXPECT_EQ(scale_of(file, "/probes/receiver/displacement", 0), "time");
+  EXPECT_EQ(scale_of(file, "/probes/receiver/acceleration", 1), "component");
+  EXPECT_EQ(scale_of(file, "/lines/surface/velocity", 0), "time");
+  EXPECT_EQ(scale_of(file, "/lines/surface/velocity", 1), "distance");
+  EXPECT_EQ(scale_of(file, "/lines/surface/velocity", 2), "component");
+  EXPECT_EQ(scale_of(file, "/lines/surface/positions", 0), "distance");
 
   // Run.
   EXPECT_EQ(double_attribute(file, "/run", "dt"), 1e-5);

@@ -20,10 +20,16 @@ namespace {
 void add_global_options(CLI::App& app, ldem::cli::GlobalOptions& global) {
   app.add_flag("-q,--quiet", global.quiet, "Print only errors and the data asked for");
   // The type name lists the choices (help, completion); the check need not repeat them.
-  const auto formats = CLI::IsMember({"table", "json"}).description("");
+  // A file name here is the old `run`/`fetch -o FILE`: say where the file goes now.
+  const CLI::Validator formats(
+      [](std::string& value) -> std::string {
+        if (value == "table" || value == "json") return {};
+        return "-o is the output format, table or json, got \"" + value +
+               "\" (run and fetch take their file as an argument or --out FILE)";
+      },
+      "");
   app.add_option("-o,--output", global.format,
-                 "Output: table (for people) or json (for scripts); `run` and `fetch` take -o "
-                 "FILE instead, so give them --format")
+                 "Output: table (for people) or json (for scripts), for every command")
       ->check(formats)
       ->type_name("table|json")
       ->group("Output");
@@ -83,7 +89,7 @@ int main(int argc, char** argv) {
                          "  ldemctl validate examples/sim1.textproto\n"
                          "  ldemctl submit examples/sim1.textproto --watch --fetch results/\n"
                          "  ldemctl list --state RUNNING\n"
-                         "  ldemctl run examples/sim1.textproto -o results/sim1.h5\n\n") +
+                         "  ldemctl run examples/sim1.textproto results/sim1.h5\n\n") +
              kExitCodeHelp);
   app.require_subcommand(1);
   // Usage errors start with "error:", like every other error ldemctl prints.

@@ -79,7 +79,7 @@ for i in "${!todo[@]}"; do
   fi
   echo "make-figures: [$((i + 1))/$steps] running ${todo[i]}," \
        "elapsed $(minutes "$elapsed"), time left for the runs $eta"
-  "$ldemctl" -q run "examples/${todo[i]}.textproto" -o "$results/${todo[i]}.h5" || {
+  "$ldemctl" -q run "examples/${todo[i]}.textproto" --out "$results/${todo[i]}.h5" || {
     status=$?
     echo "make-figures: ${todo[i]} failed (exit $status), stopping; no figure made" >&2
     exit $status

@@ -8,7 +8,7 @@ ldemctl=build/release/client/ldemctl
 [ -x "$ldemctl" ] || scripts/build.sh release
 mkdir -p results
 for run in sec4_damaged sec4_pulse_only sec4_undamaged; do
-  "$ldemctl" run "examples/$run.textproto" -o "results/$run.h5" "$@"
+  "$ldemctl" run "examples/$run.textproto" --out "results/$run.h5" "$@"
 done
 python3 scripts/sec4-summary.py results/sec4_damaged.h5 results/sec4_pulse_only.h5 \
   results/sec4_undamaged.h5 results/fig13_sec4_burst_wave.png

@@ -7,7 +7,7 @@ ldemctl=build/release/client/ldemctl
 [ -x "$ldemctl" ] || scripts/build.sh release
 mkdir -p results
 for run in sim2_baseline sim2_barrier sim2_baseline_damped sim2_barrier_damped sim2_trench; do
-  "$ldemctl" run "examples/$run.textproto" -o "results/$run.h5"
+  "$ldemctl" run "examples/$run.textproto" --out "results/$run.h5"
 done
 compare() {  # name baseline other
   "$ldemctl" compare "results/$2.h5" "results/$3.h5" --line surface --origin 25.0 \

@@ -1,5 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-// `ldemctl fetch JOB [-o FILE]`: download a job's result, resumable, checked.
+// `ldemctl fetch JOB [FILE|DIR]`: download a job's result, resumable, checked.
+#include <map>
+#include <utility>
+#include <vector>
+
 #include "commands/watch.hpp"
 #include "exit_codes.hpp"
 #include "remote/job_id.hpp"
@@ -12,7 +16,61 @@ struct FetchOptions {
   std::string job_id;
   std::string output;
   std::string retry_for = "5m";
+  std::vector<std::string> labels;
 };
+
+// Every SUCCEEDED job of the caller's with all of `labels`, newest first;
+// false after printing why the listing failed.
+bool succeeded_jobs(Connection& connection, const std::vector<std::string>& labels,
+                    const GlobalOptions& global, int& exit_code, std::vector<v1::Job>& jobs) {
+  v1::ListJobsRequest request;
+  request.set_state(v1::Job::SUCCEEDED);
+  request.set_page_size(1000);
+  if (!parse_labels(labels, *request.mutable_labels())) {
+    exit_code = kExitUsage;
+    return false;
+  }
+  do {
+    auto context = connection.unary_context();
+    v1::ListJobsResponse page;
+    const grpc::Status status = connection.jobs().ListJobs(context.get(), request, &page);
+    if (!status.ok()) {
+      report(connection.explain(status, *context), global, exit_code);
+      return false;
+    }
+    jobs.insert(jobs.end(), page.jobs().begin(), page.jobs().end());
+    request.set_page_token(page.next_page_token());
+  } while (!request.page_token().empty());
+  return true;
+}
+
+// `fetch --label k=v DIR`: each matching result into DIR, as <scenario
+// name>.h5, or <scenario name>-<8 digits of the id>.h5 where names repeat.
+int fetch_labelled(Connection& connection, const FetchOptions& o,
+                   std::chrono::milliseconds retry_for, const GlobalOptions& global) {
+  int exit_code = kExitOk;
+  std::vector<v1::Job> jobs;
+  if (!succeeded_jobs(connection, o.labels, global, exit_code, jobs)) return exit_code;
+  if (jobs.empty()) {
+    RemoteError none;
+    none.exit_code = kExitNotFound;
+    none.code = "NOT_FOUND";
+    none.message = "no SUCCEEDED job of yours has the labels asked for";
+    report(none, global, exit_code);
+    return exit_code;
+  }
+  std::map<std::string, int> uses;
+  for (const v1::Job& job : jobs) ++uses[job.scenario_name()];
+  const std::string dir = (o.output.empty() ? std::string(".") : o.output) + "/";
+  for (const v1::Job& job : jobs) {
+    const std::string path = uses[job.scenario_name()] > 1 ? dir + job.scenario_name() + "-" +
+                                                                 job.job_id().substr(0, 8) + ".h5"
+                                                           : dir;
+    const int code = fetch_result(connection, job, path, retry_for, global);
+    if (code != kExitOk && exit_code == kExitOk) exit_code = code;
+  }
+  return exit_code;
+}
 
 }  // namespace
 
@@ -22,15 +80,25 @@ void add_fetch_command(CLI::App& app, const GlobalOptions& global, int& exit_cod
   cmd->footer(
       "The file is written as FILE.partial and renamed to FILE only once complete and its\n"
       "SHA-256 matches the server's; an interrupted fetch resumes from the .partial bytes.\n"
-      "-o names the file here: give the output format as --format json.\n\n"
+      "The XDMF sidecar <name>.xmf (for ParaView) is written beside it.\n\n"
       "Examples:\n"
       "  ldemctl fetch 7f3c2a1e                  # ./<scenario name>.h5\n"
-      "  ldemctl fetch 7f3c2a1e -o results/\n"
-      "  ldemctl fetch 7f3c2a1e -o results/sim1.h5");
-  cmd->add_option("job", options->job_id, "Job id, or any unique prefix of it")->required();
-  cmd->add_option("-o,--output", options->output,
-                  "File to write, or a directory to write <scenario name>.h5 into")
-      ->type_name("FILE|DIR");
+      "  ldemctl fetch 7f3c results/\n"
+      "  ldemctl -o json fetch 7f3c2a1e --out results/sim1.h5\n"
+      "  ldemctl fetch --label study=wall results/wall/  # every SUCCEEDED job labelled so");
+  cmd->add_option("job", options->job_id, "Job id, or any unique prefix of it");
+  cmd->add_option("--label", options->labels,
+                  "Fetch every SUCCEEDED job with this label (key=value; repeat for all of "
+                  "several) into the directory PATH")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);  // each --label one pair: the directory follows
+  CLI::Option* positional =
+      cmd->add_option("path", options->output,
+                      "File to write, or a directory to write <scenario name>.h5 into")
+          ->type_name("FILE|DIR");
+  cmd->add_option("--out", options->output, "The same as PATH")
+      ->type_name("FILE|DIR")
+      ->excludes(positional);
   cmd->add_option("--retry-for", options->retry_for,
                   "Keep resuming a broken download this long (e.g. 30s, 10m)")
       ->capture_default_str();
@@ -41,8 +109,22 @@ void add_fetch_command(CLI::App& app, const GlobalOptions& global, int& exit_cod
       exit_code = kExitUsage;
       return;
     }
+    // With --label the one positional argument is the directory.
+    if (!options->labels.empty() && options->output.empty())
+      std::swap(options->job_id, options->output);
+    if (options->job_id.empty() == options->labels.empty()) {
+      std::fprintf(stderr,
+                   "error: fetch takes a job id or --label KEY=VALUE, one of the two\nRun ldemctl "
+                   "fetch --help for more information.\n");
+      exit_code = kExitUsage;
+      return;
+    }
     auto connection = connect(global, exit_code);
     if (!connection) return;
+    if (!options->labels.empty()) {
+      exit_code = fetch_labelled(*connection, *options, retry_for.value(), global);
+      return;
+    }
     if (!resolve_job_id(*connection, options->job_id, global, exit_code)) return;
     auto context = connection->unary_context();
     v1::GetJobRequest request;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// `ldemctl run SCENARIO -o FILE`: the scenario computed in this process.
+// `ldemctl run SCENARIO --out FILE`: the scenario computed in this process.
 #include <csignal>
 #include <cstdio>
 #include <stop_token>
@@ -33,14 +33,25 @@ extern "C" void on_interrupt(int /*signal*/) {
 void add_run_command(CLI::App& app, const GlobalOptions& global, int& exit_code) {
   auto options = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario in this process (no server)");
-  cmd->footer("Example:\n  ldemctl run examples/sim1.textproto -o results/sim1.h5 --threads 2");
+  cmd->footer(
+      "Examples:\n  ldemctl run examples/sim1.textproto results/sim1.h5 --threads 2\n"
+      "  ldemctl -o json run examples/sim1.textproto --out results/sim1.h5");
   cmd->add_option("scenario", options->scenario, "Scenario file (.textproto or .json)")->required();
-  cmd->add_option("-o,--output", options->output, "Result file to write (HDF5)")
-      ->required()
-      ->type_name("FILE");
+  CLI::Option* positional =
+      cmd->add_option("result", options->output, "Result file to write (HDF5)")->type_name("FILE");
+  cmd->add_option("--out", options->output, "The same as RESULT")
+      ->type_name("FILE")
+      ->excludes(positional);
   cmd->add_option("--threads", options->threads, "OpenMP threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([options, &global, &exit_code] {
+    if (options->output.empty()) {
+      std::fprintf(stderr,
+                   "error: run needs the result file: ldemctl run SCENARIO RESULT.h5 (or --out "
+                   "RESULT.h5)\nRun ldemctl run --help for more information.\n");
+      exit_code = kExitUsage;
+      return;
+    }
     auto model = load_and_prepare(options->scenario, global, exit_code);
     if (!model) return;
     const bool human = global.format != "json";

@@ -31,7 +31,7 @@ struct DownloadResult {
   RemoteError error;  // when there is no download
 };
 
-/// Where `fetch -o PATH` / `--fetch PATH` puts `job`'s result: PATH itself,
+/// Where `fetch --out PATH` / `--fetch PATH` puts `job`'s result: PATH itself,
 /// or for a directory (one that exists, or a PATH ending in '/') the file
 /// `<scenario name>.h5` in it (`<job id>.h5` when the name is not a plain file
 /// name); with no PATH, that name in the current directory.

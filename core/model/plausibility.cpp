@@ -131,6 +131,26 @@ double estimated_strain(const Model& m, const ExcitationModel& e, const Material
   return f ? std::min(at_node, 2 * M_PI * *f * amplitude / ground.s_wave_speed()) : at_node;
 }
 
+// A Ricker wavelet whose delay is short of its peak frequency starts (at its
+// stage's start) far from zero: a step the lattice rings with. Its value at
+// t = 0 is 1e-8 of the peak with delay 1.5 / f, 1e-3 with 1 / f.
+void warn_cut_rickers(Conversion& c) {
+  for (std::size_t i = 0; i < c.model.excitations.size(); ++i) {
+    const ExcitationModel& e = c.model.excitations[i];
+    const auto* ricker = std::get_if<Ricker>(&e.time_function.kind());
+    if (ricker == nullptr) continue;
+    const double start = std::abs(e.time_function(0));
+    if (start > 1e-3) {
+      c.warn(excitation_field(c.model, i) + " (" + e.name + "): the Ricker wavelet starts at " +
+             num(start) + " of its peak (delay " + num(ricker->delay) + " s at " +
+             num(ricker->peak_frequency) +
+             " Hz), a jump that excites every frequency; use a "
+             "delay of at least 1.5 / f = " +
+             num(1.5 / ricker->peak_frequency) + " s");
+    }
+  }
+}
+
 void warn_load_strains(Conversion& c) {
   for (std::size_t i = 0; i < c.model.excitations.size(); ++i) {
     const ExcitationModel& e = c.model.excitations[i];
@@ -288,6 +308,7 @@ void warn_implausible(Conversion& c) {
   const std::vector<bool> used = used_materials(c.model);
   warn_material_ranges(c, used);
   warn_load_strains(c);
+  warn_cut_rickers(c);
   warn_unreached_outputs(c, used);
   warn_absorbing_layer(c);
 }

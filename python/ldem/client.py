@@ -92,7 +92,7 @@ class Download:
 
 
 def result_path_for(job, given: Union[None, str, "os.PathLike[str]"]) -> str:
-    """Where a fetch writes, as ldemctl fetch -o: `given` itself, or
+    """Where a fetch writes, as ldemctl fetch PATH: `given` itself, or
     `given/<scenario name>.h5` for a directory (or a path ending in '/'), or
     `<scenario name>.h5` here when None; the job id when the name is not a
     plain file name."""

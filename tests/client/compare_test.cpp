@@ -93,7 +93,7 @@ class CompareTest : public ::testing::Test {
     for (const auto& [input, output] : {std::pair<std::string, fs::path>{scenario, baseline()},
                                         {scenario, barrier()},
                                         {five.string(), five_points()}}) {
-      const Outcome o = run_ldemctl("-q run " + input + " -o " + output.string());
+      const Outcome o = run_ldemctl("-q run " + input + " --out " + output.string());
       ASSERT_EQ(o.exit_code, 0) << o.output;
     }
   }

@@ -68,7 +68,7 @@ TEST_F(Completion, CompletesScenarioAndResultFiles) {
   EXPECT_EQ(complete("ldemctl validate s"), std::set<std::string>{"sim.textproto"});
   EXPECT_EQ(complete("ldemctl compare s"), std::set<std::string>{"sim.h5"});
   // `run -o` takes a file name, unlike the global -o.
-  EXPECT_TRUE(complete("ldemctl run sim.textproto -o n").count("notes.md"));
+  EXPECT_TRUE(complete("ldemctl run sim.textproto --out n").count("notes.md"));
 }
 
 }  // namespace

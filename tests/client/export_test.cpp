@@ -74,9 +74,11 @@ class ExportTest : public ::testing::Test {
                         ("ldemctl_export_test_" + std::to_string(getpid())));
     fs::create_directories(*dir_);
     const Outcome o = run_ldemctl("-q run " + std::string(LDEM_TEST_DATA_DIR) +
-                                  "/small_valid.textproto -o " + result().string());
+                                  "/small_valid.textproto --out " + result().string());
     ASSERT_EQ(o.exit_code, 0) << o.output;
   }
+  // A failed run in SetUpTestSuite would only skip the tests: fail each instead.
+  void SetUp() override { ASSERT_TRUE(fs::exists(result())) << "the run in SetUpTestSuite failed"; }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);
     delete dir_;
@@ -225,7 +227,7 @@ TEST_F(ExportTest, UnevenSamplesAreRefusedForSeismogramFormatsButNotForCsv) {
   text.replace(text.find("outputs {"), 9, "outputs {\n  probe_interval: 0.00095");
   std::ofstream(uneven_scenario) << text;
   const fs::path uneven = *dir_ / "uneven.h5";
-  Outcome o = run_ldemctl("-q run " + uneven_scenario.string() + " -o " + uneven.string());
+  Outcome o = run_ldemctl("-q run " + uneven_scenario.string() + " --out " + uneven.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
   o = run_ldemctl("export " + uneven.string() + " --probe A --format sac --out " +
                   (*dir_ / "uneven_sac").string());

@@ -23,7 +23,7 @@ class LdemctlInfo : public ::testing::Test {
     fs::create_directories(dir_);
     result_ = dir_ / "small.h5";
     const auto run = run_ldemctl("-q run " + std::string(LDEM_TEST_DATA_DIR) +
-                                 "/small_valid.textproto -o " + result_.string());
+                                 "/small_valid.textproto --out " + result_.string());
     ASSERT_EQ(run.exit_code, 0) << run.output;
   }
   void TearDown() override { fs::remove_all(dir_); }

@@ -46,8 +46,8 @@ class LdemctlTest : public ::testing::Test {
 TEST_F(LdemctlTest, RunWritesTheResultFileAndExitsZero) {
   const fs::path out = dir_ / "out.h5";
   const Outcome o =
-      run_ldemctl("run " + (std::string(LDEM_TEST_DATA_DIR) + "/small_valid.textproto") + " -o " +
-                  out.string());
+      run_ldemctl("run " + (std::string(LDEM_TEST_DATA_DIR) + "/small_valid.textproto") +
+                  " --out " + out.string());
   EXPECT_EQ(o.exit_code, 0) << o.output;
   EXPECT_TRUE(fs::exists(out));
   EXPECT_FALSE(fs::exists(out.string() + ".partial"));
@@ -75,7 +75,7 @@ TEST_F(LdemctlTest, InvalidScenariosExitThreeNameTheFieldAndWriteNothing) {
     text.replace(at, b.from.size(), b.to);
     const fs::path scenario = write("bad.textproto", text);
     const fs::path out = dir_ / "bad.h5";
-    const Outcome o = run_ldemctl("run " + scenario.string() + " -o " + out.string());
+    const Outcome o = run_ldemctl("run " + scenario.string() + " --out " + out.string());
     EXPECT_EQ(o.exit_code, 3) << b.what << "\n" << o.output;
     EXPECT_NE(o.output.find(b.field), std::string::npos) << b.what << "\n" << o.output;
     EXPECT_FALSE(fs::exists(out)) << b.what;
@@ -104,6 +104,14 @@ TEST_F(LdemctlTest, UsageErrorsSayErrorAndAnUnknownCommandGetsTheNearest) {
   EXPECT_NE(o.output.find("Commands: submit, watch"), std::string::npos) << o.output;
   o = run_ldemctl("frobnicate");
   EXPECT_EQ(o.output.find("did you mean"), std::string::npos) << o.output;
+  // The old `run SCENARIO -o FILE` is refused with where the file goes now, and writes nothing.
+  const fs::path old = dir_ / "old_spelling.h5";
+  o = run_ldemctl("run " + std::string(LDEM_TEST_DATA_DIR) + "/small_valid.textproto -o " +
+                  old.string());
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("-o is the output format, table or json"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("--out FILE"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(old));
   o = run_ldemctl("run");
   EXPECT_EQ(o.exit_code, 2);
   EXPECT_EQ(o.output.rfind("error: ", 0), 0u) << o.output;
@@ -128,7 +136,7 @@ TEST_F(LdemctlTest, InterruptedRunExitsSixAndLeavesNoFile) {
   const fs::path out = dir_ / "long.h5";
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(LDEMCTL_PATH, LDEMCTL_PATH, "-q", "run", scenario.c_str(), "-o", out.c_str(), nullptr);
+    execl(LDEMCTL_PATH, LDEMCTL_PATH, "-q", "run", scenario.c_str(), "--out", out.c_str(), nullptr);
     _exit(127);
   }
   // Wait until the run is under way (its partial file exists), then interrupt.

@@ -65,11 +65,11 @@ TEST_F(ProgressOutput, WatchPrintsTimestampedLinesInAPipe) {
 TEST_F(ProgressOutput, RunDrawsTheSameBarOnATerminalAndLinesInAPipe) {
   const std::string scenario = long_scenario(3.0).string();
   const Captured tty =
-      on_terminal("run --threads 1 " + scenario + " -o " + (dir_ / "a.h5").string());
+      on_terminal("run --threads 1 " + scenario + " --out " + (dir_ / "a.h5").string());
   EXPECT_EQ(tty.exit_code, 0) << tty.out;
   EXPECT_TRUE(std::regex_search(tty.out, kLiveBar)) << tty.out;
   const Captured pipe =
-      ldemctl("run --threads 1 " + scenario + " -o " + (dir_ / "b.h5").string() + " 2>&1 | cat");
+      ldemctl("run --threads 1 " + scenario + " --out " + (dir_ / "b.h5").string() + " 2>&1 | cat");
   EXPECT_EQ(pipe.out.find('\r'), std::string::npos) << pipe.out;
   EXPECT_TRUE(
       std::regex_search(pipe.out, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ step 4710/4710)")))

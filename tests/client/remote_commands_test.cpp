@@ -175,7 +175,7 @@ TEST_F(RemoteCommands, CancelledJobExitsSixInWatchAndFetch) {
   const Captured watch = ldemctl("watch " + job_id);
   EXPECT_EQ(watch.exit_code, 6) << watch.err;
   EXPECT_NE(watch.err.find("CANCELLED"), std::string::npos) << watch.err;
-  const Captured fetch = ldemctl("fetch " + job_id + " -o " + (dir_ / "x.h5").string());
+  const Captured fetch = ldemctl("fetch " + job_id + " --out " + (dir_ / "x.h5").string());
   EXPECT_EQ(fetch.exit_code, 6) << fetch.err;
   EXPECT_FALSE(fs::exists(dir_ / "x.h5"));
   // A job that has ended cannot be cancelled again: an error, not success.
@@ -217,7 +217,7 @@ TEST_F(RemoteCommands, FetchResumesFromAPartialFileAndDiscardsAStaleOne) {
   start_daemon();
   const std::string job_id = submit(scenario(), "--watch");
   const fs::path whole = dir_ / "whole.h5";
-  ASSERT_EQ(ldemctl("fetch " + job_id + " -o " + whole.string()).exit_code, 0);
+  ASSERT_EQ(ldemctl("fetch " + job_id + " --out " + whole.string()).exit_code, 0);
   const std::string bytes = file_bytes(whole);
   ASSERT_GT(bytes.size(), 1000u);
 
@@ -225,7 +225,7 @@ TEST_F(RemoteCommands, FetchResumesFromAPartialFileAndDiscardsAStaleOne) {
   const fs::path resumed = dir_ / "resumed.h5";
   std::ofstream(resumed.string() + ".partial", std::ios::binary)
       << bytes.substr(0, bytes.size() / 2);
-  const Captured c = ldemctl("--format json fetch " + job_id + " -o " + resumed.string());
+  const Captured c = ldemctl("--format json fetch " + job_id + " --out " + resumed.string());
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const auto report = parse_json(c.out);
   EXPECT_EQ(field(report, "resumed_from").number_value(), double(bytes.size() / 2));
@@ -236,7 +236,7 @@ TEST_F(RemoteCommands, FetchResumesFromAPartialFileAndDiscardsAStaleOne) {
   const fs::path stale = dir_ / "stale.h5";
   std::ofstream(stale.string() + ".partial", std::ios::binary)
       << std::string(bytes.size() / 3, 'x');
-  const Captured s = ldemctl("fetch " + job_id + " -o " + stale.string());
+  const Captured s = ldemctl("fetch " + job_id + " --out " + stale.string());
   ASSERT_EQ(s.exit_code, 0) << s.err;
   EXPECT_EQ(file_bytes(stale), bytes);
 }
@@ -368,6 +368,30 @@ TEST_F(RemoteCommands, JobsAreFoundByAnyUniquePrefixOfTheirId) {
   EXPECT_EQ(none.exit_code, 7) << none.err;
   EXPECT_NE(none.err.find("no job of yours has an id starting with"), std::string::npos)
       << none.err;
+}
+
+TEST_F(RemoteCommands, FetchByLabelDownloadsEveryMatchingResult) {
+  start_daemon();
+  const std::string a = submit(scenario(), "--label study=s1 --watch");
+  const std::string b = submit(scenario(), "--label study=s1 --label wall=2m --watch");
+  const std::string other = submit(scenario(), "--label study=s2 --watch");
+  const fs::path dir = dir_ / "study";
+  const Captured c = ldemctl("fetch --label study=s1 " + dir.string());
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  // Both are small_valid: the names take 8 digits of their ids.
+  for (const std::string& id : {a, b}) {
+    EXPECT_TRUE(fs::exists(dir / ("small_valid-" + id.substr(0, 8) + ".h5"))) << c.err;
+    EXPECT_TRUE(fs::exists(dir / ("small_valid-" + id.substr(0, 8) + ".xmf"))) << c.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / ("small_valid-" + other.substr(0, 8) + ".h5")));
+  const Captured both =
+      ldemctl("fetch --label study=s1 --label wall=2m " + (dir_ / "wall").string());
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  EXPECT_TRUE(fs::exists(dir_ / "wall" / "small_valid.h5"));  // one job: its plain name
+  const Captured none = ldemctl("fetch --label study=none " + dir.string());
+  EXPECT_EQ(none.exit_code, 7) << none.err;
+  EXPECT_NE(none.err.find("no SUCCEEDED job of yours has the labels"), std::string::npos);
+  EXPECT_EQ(ldemctl("fetch").exit_code, 2);
 }
 
 TEST_F(RemoteCommands, BadCommandLinesExitTwo) {

@@ -18,7 +18,7 @@ trap 'rm -rf "$work"' EXIT
 
 # tests/data/small_valid.textproto stores snapshots at 0.02 and 0.04 s; by
 # 0.04 s the wave has crossed most of the lattice.
-"$ldemctl" -q run "$source_dir/tests/data/small_valid.textproto" -o "$work/small.h5"
+"$ldemctl" -q run "$source_dir/tests/data/small_valid.textproto" --out "$work/small.h5"
 xvfb-run -a -s "-screen 0 1280x800x24" pvpython "$source_dir/scripts/render-snapshot.py" \
   "$work/small.h5" --time 0.039 -o "$work/small.png" | tee "$work/log"
 grep -q "at t = 0.0401" "$work/log" || { echo "FAIL: not the snapshot nearest 0.039 s"; exit 1; }

@@ -20,7 +20,7 @@ from fixture import LDEMCTL, SMALL, SOURCE_DIR
 
 
 def run(scenario_path, out):
-    subprocess.run([LDEMCTL, "-q", "run", scenario_path, "-o", out, "--threads", "1"],
+    subprocess.run([LDEMCTL, "-q", "run", scenario_path, "--out", out, "--threads", "1"],
                    check=True)
     return out
 

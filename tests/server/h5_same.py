@@ -10,6 +10,13 @@ import h5py
 import numpy as np
 
 VARYING = {("/", "created"), ("/run", "wall_seconds"), ("/run", "bar_updates_per_second")}
+# The dimension scales' bookkeeping: object references (file addresses); the
+# scales themselves are compared by name below.
+SCALE_ATTRIBUTES = {"DIMENSION_LIST", "REFERENCE_LIST"}
+
+
+def scale_names(dataset):
+    return [[scale.name for scale in dim.values()] for dim in dataset.dims]
 
 
 def items(f):
@@ -43,8 +50,10 @@ def main(a_path, b_path):
             if isinstance(oa, h5py.Dataset):
                 if not same_value(oa[()], ob[()]):
                     problems.append(f"{name}: data differ")
+                if scale_names(oa) != scale_names(ob):
+                    problems.append(f"{name}: dimension scales differ")
             for key in sorted(set(oa.attrs) | set(ob.attrs)):
-                if (name, key) in VARYING:
+                if (name, key) in VARYING or key in SCALE_ATTRIBUTES:
                     continue
                 if key not in oa.attrs or key not in ob.attrs:
                     problems.append(f"{name}@{key}: only in one file")

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <hdf5.h>
+#include <hdf5_hl.h>
 
 #include <filesystem>
 #include <map>
@@ -74,8 +75,44 @@ struct VisitState {
   std::string object_path;
 };
 
+/// The dimension scales' bookkeeping holds object references, whose bytes are
+/// file addresses (and, read as variable-length data, memory pointers): a
+/// dataset's DIMENSION_LIST is described by the names of the scales on each
+/// dimension, a scale's REFERENCE_LIST by how many dimensions it indexes.
+inline std::string describe_scales(hid_t location, const char* name) {
+  if (std::string(name) == "REFERENCE_LIST") {
+    const hid_t attribute = H5Aopen(location, name, H5P_DEFAULT);
+    const hid_t space = H5Aget_space(attribute);
+    const std::string out = "scale of " + std::to_string(H5Sget_simple_extent_npoints(space));
+    H5Sclose(space);
+    H5Aclose(attribute);
+    return out;
+  }
+  std::string out = "scales";
+  const hid_t space = H5Dget_space(location);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  H5Sclose(space);
+  for (int d = 0; d < rank; ++d) {
+    out += " |";
+    H5DSiterate_scales(
+        location, unsigned(d), nullptr,
+        [](hid_t, unsigned, hid_t scale, void* text) -> herr_t {
+          char scale_name[256] = {};
+          H5DSget_scale_name(scale, scale_name, sizeof scale_name);
+          *static_cast<std::string*>(text) += std::string(" ") + scale_name;
+          return 0;
+        },
+        &out);
+  }
+  return out;
+}
+
 inline herr_t visit_attribute(hid_t location, const char* name, const H5A_info_t*, void* data) {
   auto* state = static_cast<VisitState*>(data);
+  if (std::string(name) == "DIMENSION_LIST" || std::string(name) == "REFERENCE_LIST") {
+    state->contents->entries[state->object_path + "@" + name] = describe_scales(location, name);
+    return 0;
+  }
   const hid_t attribute = H5Aopen(location, name, H5P_DEFAULT);
   state->contents->entries[state->object_path + "@" + name] =
       attribute >= 0 ? read_object(attribute, true) : "<unopenable>";

@@ -113,6 +113,20 @@ TEST(Plausibility, ADamageLoadOrdersOfMagnitudeAboveTheStrengthIsCaught) {
   EXPECT_NE(matching(w, {"times its rupture strain", "no softening"}), "") << all_of(w);
 }
 
+TEST(Plausibility, ARickerCutAtItsStartIsCaught) {
+  v1::Scenario s = free_small();
+  v1::Ricker* ricker = s.mutable_excitations(0)->mutable_time_function()->mutable_ricker();
+  ricker->set_peak_frequency(50);
+  ricker->set_delay(0.01);  // 0.5 / f: (1 - 2 a) e^-a with a = (pi / 2)^2 = 2.47 is -0.34
+  const std::vector<std::string> w = warnings_of(s);
+  EXPECT_NE(matching(w, {"excitations[0] (source): the Ricker wavelet starts at 0.3",
+                         "at least 1.5 / f = 0.03 s"}),
+            "")
+      << all_of(w);
+  ricker->set_delay(0.03);
+  EXPECT_EQ(matching(warnings_of(s), {"Ricker"}), "");
+}
+
 TEST(Plausibility, AProbeNoWaveReachesByTheEndTimeIsNamed) {
   v1::Scenario s = free_small();
   // From the source at x = 0.25 to probe A at x = 4.75: 4.5 m, 9.5 ms at v_P = 475.8 m/s.

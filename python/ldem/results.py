@@ -174,14 +174,16 @@ class Result:
         return self._file["snapshots/time"][()] if "snapshots" in self._file else np.zeros(0)
 
     def probe(self, name: str) -> xr.Dataset:
-        """A point probe's history: displacement and velocity (time,
-        component), the node's position, kind and index as attributes."""
+        """A point probe's history: displacement, velocity and acceleration
+        (time, component; files from before acceleration was recorded have
+        none), the node's position, kind and index as attributes."""
         g = self._group(f"probes/{name}", f"probe {name!r}")
         time = _variable(g["time"], ("time",))
         attrs = _attrs(g)
         attrs["probe"] = name
+        quantities = [q for q in ("displacement", "velocity", "acceleration") if q in g]
         return xr.Dataset(
-            {q: _variable(g[q], ("time", "component")) for q in ("displacement", "velocity")},
+            {q: _variable(g[q], ("time", "component")) for q in quantities},
             coords={"time": time, "component": list(COMPONENTS)}, attrs=attrs)
 
     def line(self, name: str) -> Line:

@@ -77,6 +77,8 @@ class ResultFiles(unittest.TestCase):
         np.testing.assert_array_equal(ds.velocity.sel(component="z").values, g["velocity"][:, 2])
         self.assertEqual(ds.displacement.attrs["units"], "m")
         self.assertEqual(ds.velocity.attrs["units"], "m/s")
+        np.testing.assert_array_equal(ds.acceleration.values, g["acceleration"][()])
+        self.assertEqual(ds.acceleration.attrs["units"], "m/s^2")
         self.assertEqual(ds.time.attrs["units"], "s")
         np.testing.assert_array_equal(ds.attrs["position"], g.attrs["position"])
         self.assertEqual(ds.attrs["node_kind"], g.attrs["node_kind"])

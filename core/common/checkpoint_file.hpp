@@ -25,7 +25,7 @@ namespace ldem {
 static_assert(std::endian::native == std::endian::little,
               "checkpoints store arrays in the host's byte order, which must be little-endian");
 
-inline constexpr std::uint32_t kCheckpointFormatVersion = 2;
+inline constexpr std::uint32_t kCheckpointFormatVersion = 3;  // 3: probes keep acceleration
 
 /// The element type of a stored array (its code is on disk: never renumber).
 enum class CheckpointType : std::uint8_t {

@@ -553,7 +553,10 @@ TEST_F(BadCheckpoint, OtherFormatVersionIsFailedPrecondition) {
   const Status s = resume(future);
   EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
   EXPECT_EQ(s.reason(), "CHECKPOINT_VERSION");
-  EXPECT_NE(s.message().find("format version 3; this build reads version 2"), std::string::npos)
+  EXPECT_NE(
+      s.message().find("format version " + std::to_string(kCheckpointFormatVersion + 1) +
+                       "; this build reads version " + std::to_string(kCheckpointFormatVersion)),
+      std::string::npos)
       << s.message();
 }
 

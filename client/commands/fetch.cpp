@@ -7,6 +7,7 @@
 #include "commands/watch.hpp"
 #include "exit_codes.hpp"
 #include "remote/job_id.hpp"
+#include "remote/job_listing.hpp"
 #include "remote/remote_command.hpp"
 
 namespace ldem::cli {
@@ -19,38 +20,18 @@ struct FetchOptions {
   std::vector<std::string> labels;
 };
 
-// Every SUCCEEDED job of the caller's with all of `labels`, newest first;
-// false after printing why the listing failed.
-bool succeeded_jobs(Connection& connection, const std::vector<std::string>& labels,
-                    const GlobalOptions& global, int& exit_code, std::vector<v1::Job>& jobs) {
-  v1::ListJobsRequest request;
-  request.set_state(v1::Job::SUCCEEDED);
-  request.set_page_size(1000);
-  if (!parse_labels(labels, *request.mutable_labels())) {
-    exit_code = kExitUsage;
-    return false;
-  }
-  do {
-    auto context = connection.unary_context();
-    v1::ListJobsResponse page;
-    const grpc::Status status = connection.jobs().ListJobs(context.get(), request, &page);
-    if (!status.ok()) {
-      report(connection.explain(status, *context), global, exit_code);
-      return false;
-    }
-    jobs.insert(jobs.end(), page.jobs().begin(), page.jobs().end());
-    request.set_page_token(page.next_page_token());
-  } while (!request.page_token().empty());
-  return true;
-}
-
 // `fetch --label k=v DIR`: each matching result into DIR, as <scenario
 // name>.h5, or <scenario name>-<8 digits of the id>.h5 where names repeat.
 int fetch_labelled(Connection& connection, const FetchOptions& o,
                    std::chrono::milliseconds retry_for, const GlobalOptions& global) {
   int exit_code = kExitOk;
-  std::vector<v1::Job> jobs;
-  if (!succeeded_jobs(connection, o.labels, global, exit_code, jobs)) return exit_code;
+  v1::ListJobsRequest request;
+  request.set_state(v1::Job::SUCCEEDED);
+  request.set_page_size(1000);
+  if (!parse_labels(o.labels, *request.mutable_labels())) return kExitUsage;
+  const auto listed = list_jobs(connection, request, 0, global, exit_code);
+  if (!listed) return exit_code;
+  const std::vector<v1::Job>& jobs = *listed;
   if (jobs.empty()) {
     RemoteError none;
     none.exit_code = kExitNotFound;

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // `ldemctl list`: the caller's jobs, newest first, every page.
+#include <algorithm>
 #include <cstdio>
 
 #include "common/json.hpp"
 #include "exit_codes.hpp"
 #include "remote/job_format.hpp"
+#include "remote/job_listing.hpp"
 #include "remote/remote_command.hpp"
 
 namespace ldem::cli {
@@ -59,21 +61,10 @@ void add_list_command(CLI::App& app, const GlobalOptions& global, int& exit_code
     request.set_page_size(options->page_size);
     auto connection = connect(global, exit_code);
     if (!connection) return;
-    std::vector<v1::Job> jobs;
-    do {
-      auto context = connection->unary_context();
-      v1::ListJobsResponse page;
-      const grpc::Status status = connection->jobs().ListJobs(context.get(), request, &page);
-      if (!status.ok()) {
-        report(connection->explain(status, *context), global, exit_code);
-        return;
-      }
-      for (const v1::Job& job : page.jobs()) {
-        if (options->limit == 0 || int(jobs.size()) < options->limit) jobs.push_back(job);
-      }
-      request.set_page_token(page.next_page_token());
-    } while (!request.page_token().empty() &&
-             (options->limit == 0 || int(jobs.size()) < options->limit));
+    const auto listed = list_jobs(*connection, request, std::size_t(std::max(options->limit, 0)),
+                                  global, exit_code);
+    if (!listed) return;
+    const std::vector<v1::Job>& jobs = *listed;
     if (global.json()) {
       const std::string out =
           JsonObject()

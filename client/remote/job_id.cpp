@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "exit_codes.hpp"
+#include "remote/job_listing.hpp"
 #include "remote/remote_command.hpp"
 
 namespace ldem::cli {
@@ -11,22 +12,14 @@ namespace ldem::cli {
 bool resolve_job_id(Connection& connection, std::string& job_id, const GlobalOptions& global,
                     int& exit_code) {
   if (job_id.size() >= kJobIdLength || job_id.empty()) return true;
-  std::vector<std::string> matches;
   v1::ListJobsRequest request;
   request.set_page_size(1000);
-  do {
-    auto context = connection.unary_context();
-    v1::ListJobsResponse page;
-    const grpc::Status status = connection.jobs().ListJobs(context.get(), request, &page);
-    if (!status.ok()) {
-      report(connection.explain(status, *context), global, exit_code);
-      return false;
-    }
-    for (const v1::Job& job : page.jobs()) {
-      if (job.job_id().rfind(job_id, 0) == 0) matches.push_back(job.job_id());
-    }
-    request.set_page_token(page.next_page_token());
-  } while (!request.page_token().empty() && matches.size() < 6);
+  const auto jobs = list_jobs(connection, request, 0, global, exit_code);
+  if (!jobs) return false;
+  std::vector<std::string> matches;
+  for (const v1::Job& job : *jobs) {
+    if (job.job_id().rfind(job_id, 0) == 0) matches.push_back(job.job_id());
+  }
   if (matches.size() == 1) {
     job_id = matches.front();
     return true;

@@ -33,7 +33,8 @@ void add_global_options(CLI::App& app, ldem::cli::GlobalOptions& global) {
       ->check(formats)
       ->type_name("table|json")
       ->group("Output");
-  app.add_option("--format", global.format, "The same as -o table|json")
+  app.add_option("--format", global.format,
+                 "The same as -o table|json (in `export`, --format is the file format)")
       ->check(formats)
       ->type_name("table|json")
       ->group("Output");

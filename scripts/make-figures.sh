@@ -48,9 +48,14 @@ for run in "${runs[@]}"; do
   elif [ -f "$results/$run.h5" ] && [ ! "$scenario" -nt "$results/$run.h5" ]; then
     current+=("$run")
   else
+    # A scenario that does not validate would end the script here, silently.
+    if ! run_cost=$(cost "$scenario"); then
+      echo "make-figures: $scenario does not validate: ldemctl validate $scenario" >&2
+      exit 1
+    fi
     todo+=("$run")
-    costs+=("$(cost "$scenario")")
-    total=$((total + costs[-1]))
+    costs+=("$run_cost")
+    total=$((total + run_cost))
   fi
 done
 steps=$((${#todo[@]} + 1))

@@ -67,7 +67,7 @@ add_test(NAME deploy.container_recipe
   COMMAND /usr/bin/python3 -m unittest tests/deploy/container_recipe_test.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.container_recipe PROPERTIES LABELS unit TIMEOUT 120
-  ENVIRONMENT "LDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  ENVIRONMENT "LDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;LDEMD=$<TARGET_FILE:ldemd>;LDEMCTL=$<TARGET_FILE:ldemctl>")
 
 # docs/scenario-reference.md is generated from scenario.proto's comments: fails
 # with a diff when the proto changed and the reference was not regenerated.

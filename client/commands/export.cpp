@@ -139,14 +139,15 @@ Result<std::vector<Trace>> collect_traces(const ExportOptions& o) {
   return traces;
 }
 
-// The miniSEED station code of each trace: one per receiver, however many
-// components it has.
-std::vector<std::string> trace_station_codes(const std::vector<Trace>& traces) {
+// The station code of each trace (at most `longest` characters): one per
+// receiver, however many components it has.
+std::vector<std::string> trace_station_codes(const std::vector<Trace>& traces,
+                                             std::size_t longest) {
   std::vector<std::string> receivers;
   for (const Trace& t : traces) {
     if (receivers.empty() || receivers.back() != t.station) receivers.push_back(t.station);
   }
-  const std::vector<std::string> codes = station_codes(receivers);
+  const std::vector<std::string> codes = station_codes(receivers, longest);
   std::vector<std::string> per_trace;
   std::size_t r = 0;
   for (std::size_t i = 0; i < traces.size(); ++i) {
@@ -155,6 +156,9 @@ std::vector<std::string> trace_station_codes(const std::vector<Trace>& traces) {
   }
   return per_trace;
 }
+
+// The longest station code of a format: SEED's 5 characters, SAC's KSTNM 8.
+std::size_t station_length(const std::string& format) { return format == "sac" ? 8 : 5; }
 
 struct Written {
   fs::path path;
@@ -169,7 +173,7 @@ Result<std::vector<Written>> write_traces(const ExportOptions& o,
     LDEM_RETURN_IF_ERROR(write_file_atomically(path, csv_file(traces, o.result)));
     return std::vector<Written>{{path, traces.size()}};
   }
-  const std::vector<std::string> codes = trace_station_codes(traces);
+  const std::vector<std::string> codes = trace_station_codes(traces, station_length(o.format));
   std::vector<SeedName> names;
   for (std::size_t i = 0; i < traces.size(); ++i) {
     names.push_back({o.network, codes[i], "", channel_code(traces[i].delta, traces[i].axis)});
@@ -193,7 +197,7 @@ Result<std::vector<Written>> write_traces(const ExportOptions& o,
     const fs::path path =
         dir / (traces[i].station + "." + names[i].channel + "." + traces[i].quantity + ".sac");
     LDEM_RETURN_IF_ERROR(
-        write_file_atomically(path, sac_file(traces[i], o.network, names[i].channel)));
+        write_file_atomically(path, sac_file(traces[i], o.network, codes[i], names[i].channel)));
     written.push_back({path, 1});
   }
   return written;
@@ -254,7 +258,7 @@ void add_export_command(CLI::App& app, const GlobalOptions& global, int& exit_co
     Result<std::vector<Written>> written = write_traces(o, traces.value());
     if (!written.ok()) return fail(written.status());
     const std::vector<Trace>& all = traces.value();
-    const std::vector<std::string> codes = trace_station_codes(all);
+    const std::vector<std::string> codes = trace_station_codes(all, station_length(o.format));
     // Each receiver once, with its miniSEED code.
     std::vector<std::size_t> firsts;
     for (std::size_t i = 0; i < all.size(); ++i) {
@@ -281,7 +285,7 @@ void add_export_command(CLI::App& app, const GlobalOptions& global, int& exit_co
         std::printf("wrote %s (%zu trace%s)\n", w.path.string().c_str(), w.traces,
                     w.traces == 1 ? "" : "s");
       }
-      if (o.format == "mseed") {
+      if (o.format != "csv") {
         for (const std::size_t i : firsts) {
           if (codes[i] != all[i].station) {
             std::printf("  station %s = %s\n", codes[i].c_str(), all[i].station.c_str());

@@ -42,7 +42,8 @@ int fetch_labelled(Connection& connection, const FetchOptions& o,
   }
   std::map<std::string, int> uses;
   for (const v1::Job& job : jobs) ++uses[job.scenario_name()];
-  const std::string dir = (o.output.empty() ? std::string(".") : o.output) + "/";
+  std::string dir = o.output.empty() ? std::string(".") : o.output;
+  if (dir.back() != '/') dir += '/';
   for (const v1::Job& job : jobs) {
     const std::string path = uses[job.scenario_name()] > 1 ? dir + job.scenario_name() + "-" +
                                                                  job.job_id().substr(0, 8) + ".h5"

@@ -60,7 +60,8 @@ void append(std::string& out, const std::array<T, N>& words) {
 
 }  // namespace
 
-std::string sac_file(const Trace& trace, const std::string& network, const std::string& channel) {
+std::string sac_file(const Trace& trace, const std::string& network, const std::string& station,
+                     const std::string& channel) {
   static_assert(sizeof(float) == 4, "SAC stores float32");
   std::array<float, 70> floats;
   floats.fill(kUndefinedFloat);
@@ -103,7 +104,7 @@ std::string sac_file(const Trace& trace, const std::string& network, const std::
   ints[kLovrOk] = 1;
   ints[kLcalDa] = 0;  // no geographic coordinates to compute distances from
 
-  put_text(chars, kKstnm, 8, trace.station);
+  put_text(chars, kKstnm, 8, station);
   put_text(chars, kKuser0, 8, "x (m)");
   put_text(chars, kKuser0 + 8, 8, "y (m)");
   put_text(chars, kKuser0 + 16, 8, "z (m)");

@@ -14,11 +14,13 @@ namespace ldem::cli {
 /// time series (IFTYPE ITIME, LEVEN true) of displacement, velocity or
 /// acceleration (IDEP IDISP, IVEL, IACC), DEPMIN/DEPMAX/DEPMEN, the
 /// reference time 1970-001 00:00:00.000 as t = 0 of the run (IZTYPE IB), the
-/// station KSTNM (the first 8 characters of its name), KNETWK `network`,
+/// station KSTNM `station` (at most 8 characters), KNETWK `network`,
 /// KCMPNM `channel`, CMPAZ/CMPINC of the axis (x east, y north, z up). The
 /// lattice is Cartesian, so the receiver's x, y, z (m) are USER0-2 (KUSER0-2
 /// say so) and STEL is z; STLA/STLO stay undefined, as does every header
 /// field not named here (-12345).
-std::string sac_file(const Trace& trace, const std::string& network, const std::string& channel);
+/// The samples stay in SI (m, m/s, m/s^2), not SAC's nanometres.
+std::string sac_file(const Trace& trace, const std::string& network, const std::string& station,
+                     const std::string& channel);
 
 }  // namespace ldem::cli

@@ -10,19 +10,21 @@ namespace ldem::cli {
 
 std::string channel_code(double delta, int axis) {
   const double rate = 1 / delta;
-  const char band = rate >= 1000  ? 'F'
-                    : rate >= 250 ? 'C'
-                    : rate >= 80  ? 'H'
-                    : rate >= 10  ? 'B'
-                                  : 'L';
+  const char band = rate >= 5000   ? 'J'
+                    : rate >= 1000 ? 'F'
+                    : rate >= 250  ? 'C'
+                    : rate >= 80   ? 'H'
+                    : rate >= 10   ? 'B'
+                    : rate > 1     ? 'M'
+                                   : 'L';
   return {band, 'X', "ENZ"[axis]};
 }
 
-std::vector<std::string> station_codes(const std::vector<std::string>& names) {
+std::vector<std::string> station_codes(const std::vector<std::string>& names, std::size_t longest) {
   std::vector<std::string> codes;
   std::set<std::string> used;
-  auto usable = [](std::string code) {
-    if (code.empty() || code.size() > 5) return std::string();
+  auto usable = [longest](std::string code) {
+    if (code.empty() || code.size() > longest) return std::string();
     for (char& c : code) {
       if (!std::isalnum(static_cast<unsigned char>(c))) return std::string();
       c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));

@@ -11,11 +11,14 @@
 namespace ldem::cli {
 
 /// The channel code of a trace sampled every `delta` s along `axis`, e.g.
-/// "FXZ": band F at 1000-5000 Hz, C 250-1000, H 80-250, B 10-80, L below.
+/// "FXZ": band J at 5000 Hz and above (FDSN's extension), F 1000-5000,
+/// C 250-1000, H 80-250, B 10-80, M 1-10, L below.
 std::string channel_code(double delta, int axis);
 
-/// A SEED station code for each name, in order: the name itself in capitals
-/// when it is 1-5 letters and digits and unique, else S0001, S0002, ...
-std::vector<std::string> station_codes(const std::vector<std::string>& names);
+/// A station code for each name, in order: the name itself in capitals when
+/// it is 1 to `longest` letters and digits and unique, else S0001, S0002, ...
+/// (SEED's station field holds 5, SAC's KSTNM 8).
+std::vector<std::string> station_codes(const std::vector<std::string>& names,
+                                       std::size_t longest = 5);
 
 }  // namespace ldem::cli

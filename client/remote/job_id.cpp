@@ -34,8 +34,8 @@ bool resolve_job_id(Connection& connection, std::string& job_id, const GlobalOpt
     error.code = "INVALID_ARGUMENT";
     error.message =
         "job id prefix " + job_id + " is ambiguous: it starts " +
-        (matches.size() > 5 ? "more than 5 ids" : std::to_string(matches.size()) + " ids") + " (";
-    for (std::size_t i = 0; i < matches.size() && i < 5; ++i)
+        (matches.size() > 10 ? "more than 10 ids" : std::to_string(matches.size()) + " ids") + " (";
+    for (std::size_t i = 0; i < matches.size() && i < 10; ++i)
       error.message += (i ? ", " : "") + matches[i];
     error.message += "); give more of it";
   }

@@ -26,7 +26,7 @@ namespace ldem {
 /// HDF5 build.
 Result<LineRecord> read_line(const std::filesystem::path& file, std::string_view line);
 
-/// Reads /probes/<probe> whole: its node (position, requested point), time,
+/// Reads /probes/<probe> whole: its node's position, time,
 /// displacement, velocity and acceleration (empty in files written before it
 /// was recorded). Errors as read_line's; kNotFound lists the probes there are.
 Result<ProbeRecord> read_probe(const std::filesystem::path& file, std::string_view probe);

@@ -64,6 +64,8 @@ Result<std::vector<Station>> read_stations(const fs::path& file, double top) {
   bool header_seen = false;
   while (std::getline(in, line)) {
     ++number;
+    // A byte-order mark, as spreadsheet programs write at a UTF-8 CSV's start.
+    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     bytes += line.size() + 1;
     if (bytes > kMaxScenarioFileBytes) return bad_line(file, number, "longer than 16 MiB");
     if (!line.empty() && line.back() == '\r') line.pop_back();

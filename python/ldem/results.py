@@ -30,8 +30,13 @@ def _plain(value):
     return value
 
 
+# HDF5's dimension-scale bookkeeping (object references): the scales are the
+# coordinates already, and netCDF cannot hold these as attributes.
+_SCALE_ATTRIBUTES = {"DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME"}
+
+
 def _attrs(node) -> dict:
-    return {k: _plain(v) for k, v in node.attrs.items()}
+    return {k: _plain(v) for k, v in node.attrs.items() if k not in _SCALE_ATTRIBUTES}
 
 
 def _read(dataset):

@@ -138,6 +138,36 @@ class ContainerRecipe(unittest.TestCase):
                    for p in apt_installed(args)]
         self.assert_in_debian(runtime)
 
+    def test_runtime_packages_hold_every_library_the_binaries_need(self):
+        # What the built ldemd and ldemctl link (their NEEDED entries), each library's Debian
+        # package, which the runtime stage must install or pull in as a dependency.
+        binaries = [os.environ.get(name, "") for name in ("LDEMD", "LDEMCTL")]
+        if not all(os.path.isfile(b) for b in binaries) or not shutil.which("dpkg"):
+            self.skipTest("needs the built ldemd and ldemctl (LDEMD, LDEMCTL) and dpkg")
+        runtime = [p for keyword, args in self.stages[-1] if keyword == "RUN"
+                   for p in apt_installed(args)]
+        self.assert_in_debian(runtime)  # skips off Debian 12
+        closure = subprocess.run(
+            ["apt-cache", "depends", "--recurse", "--no-recommends", "--no-suggests",
+             "--no-conflicts", "--no-breaks", "--no-replaces", "--no-enhances", *runtime],
+            check=True, capture_output=True, text=True).stdout
+        provided = {line.strip() for line in closure.splitlines() if not line.startswith(" ")}
+        provided |= set(runtime) | {"libc6", "libstdc++6", "libgcc-s1"}
+        for binary in binaries:
+            dump = subprocess.run(["objdump", "-p", binary], check=True, capture_output=True,
+                                  text=True).stdout
+            for library in re.findall(r"NEEDED\s+(\S+)", dump):
+                if re.match(r"lib(a|ub|t)san", library):
+                    continue  # a sanitizer build's runtime, not the image's
+                found = subprocess.run(["dpkg", "-S", "*/" + library], capture_output=True,
+                                       text=True).stdout.splitlines()
+                # "libc6:amd64: /lib/x86_64-linux-gnu/libm.so.6": any owner will do.
+                owners = {line.split(": ")[0].split(":")[0] for line in found}
+                self.assertTrue(owners & provided,
+                                f"{os.path.basename(binary)} needs {library} from "
+                                f"{' or '.join(sorted(owners))}, which the runtime stage does not "
+                                f"install")
+
     def test_build_set_exists(self):
         self.assert_in_debian(build_set())
 

@@ -86,6 +86,14 @@ class ResultFiles(unittest.TestCase):
             self.res.probe("B")
         self.assertIn("have: A", str(caught.exception))
 
+    def test_probe_and_line_write_to_netcdf_and_read_back(self):
+        import xarray as xr
+        for name, ds in (("probe", self.res.probe("A")), ("line", self.res.line("surface").dataset)):
+            path = os.path.join(self.dir, name + ".nc")
+            ds.to_netcdf(path, engine="h5netcdf")
+            with xr.open_dataset(path, engine="h5netcdf") as back:
+                np.testing.assert_array_equal(back.displacement.values, ds.displacement.values)
+
     def test_netcdf_readers_see_named_dimensions_with_coordinates(self):
         # The HDF5 dimension scales: xarray through h5netcdf (no ldem code) names every axis.
         import xarray as xr

@@ -39,8 +39,9 @@ class StationsFile : public ::testing::Test {
 };
 
 TEST_F(StationsFile, ACsvAddsItsReceiversInOrderWithTheirNames) {
+  // With the byte-order mark a spreadsheet's "CSV UTF-8" starts with.
   write("receivers/line.csv",
-        "# receivers along the surface\nname,x,y,z\nR1,1.0,0,3\nR2, 2.5 ,0.25,2\n");
+        "\xEF\xBB\xBFname,x,y,z\n# receivers along the surface\nR1,1.0,0,3\nR2, 2.5 ,0.25,2\n");
   const Result<v1::Scenario> s = load_scenario(scenario_with("receivers/line.csv"));
   ASSERT_TRUE(s.ok()) << s.status().to_string();
   EXPECT_TRUE(s->outputs().stations_file().empty());

@@ -19,8 +19,20 @@ trap 'rm -rf "$work"' EXIT
 # tests/data/small_valid.textproto stores snapshots at 0.02 and 0.04 s; by
 # 0.04 s the wave has crossed most of the lattice.
 "$ldemctl" -q run "$source_dir/tests/data/small_valid.textproto" --out "$work/small.h5"
-xvfb-run -a -s "-screen 0 1280x800x24" pvpython "$source_dir/scripts/render-snapshot.py" \
-  "$work/small.h5" --time 0.039 -o "$work/small.png" | tee "$work/log"
+# Once in a CI run (ctest -j2) pvpython found no X server on the display
+# xvfb-run had just started ("bad X server connection. DISPLAY=:99"): the
+# server, not the script under test. So a failed render is tried once more on
+# a fresh server, with Xvfb's own log shown, and a second failure fails.
+render() {
+  xvfb-run -a -e "$work/xvfb.log" -s "-screen 0 1280x800x24" \
+    pvpython "$source_dir/scripts/render-snapshot.py" "$work/small.h5" --time 0.039 \
+    -o "$work/small.png" > "$work/log" 2>&1
+}
+if ! render; then
+  echo "render failed, once; Xvfb said:"; cat "$work/xvfb.log"; grep -v "^ *[0-9]* *0x" "$work/log"
+  render || { cat "$work/xvfb.log" "$work/log"; echo "FAIL: the render failed twice"; exit 1; }
+fi
+cat "$work/log"
 grep -q "at t = 0.0401" "$work/log" || { echo "FAIL: not the snapshot nearest 0.039 s"; exit 1; }
 
 /usr/bin/python3 - "$work/small.png" <<'EOF'

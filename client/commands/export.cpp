@@ -165,15 +165,15 @@ struct Written {
   std::size_t traces = 0;
 };
 
-Result<std::vector<Written>> write_traces(const ExportOptions& o,
-                                          const std::vector<Trace>& traces) {
+// `codes`: each trace's station code (trace_station_codes).
+Result<std::vector<Written>> write_traces(const ExportOptions& o, const std::vector<Trace>& traces,
+                                          const std::vector<std::string>& codes) {
   const std::string stem = fs::path(o.result).stem().string() + "." + o.quantity;
   if (o.format == "csv") {
     const fs::path path = o.out.empty() ? fs::path(stem + ".csv") : fs::path(o.out);
     LDEM_RETURN_IF_ERROR(write_file_atomically(path, csv_file(traces, o.result)));
     return std::vector<Written>{{path, traces.size()}};
   }
-  const std::vector<std::string> codes = trace_station_codes(traces, station_length(o.format));
   std::vector<SeedName> names;
   for (std::size_t i = 0; i < traces.size(); ++i) {
     names.push_back({o.network, codes[i], "", channel_code(traces[i].delta, traces[i].axis)});
@@ -255,11 +255,11 @@ void add_export_command(CLI::App& app, const GlobalOptions& global, int& exit_co
     }
     Result<std::vector<Trace>> traces = collect_traces(o);
     if (!traces.ok()) return fail(traces.status());
-    Result<std::vector<Written>> written = write_traces(o, traces.value());
-    if (!written.ok()) return fail(written.status());
     const std::vector<Trace>& all = traces.value();
     const std::vector<std::string> codes = trace_station_codes(all, station_length(o.format));
-    // Each receiver once, with its miniSEED code.
+    Result<std::vector<Written>> written = write_traces(o, all, codes);
+    if (!written.ok()) return fail(written.status());
+    // Each receiver once, with its station code.
     std::vector<std::size_t> firsts;
     for (std::size_t i = 0; i < all.size(); ++i) {
       if (i == 0 || all[i].station != all[i - 1].station) firsts.push_back(i);

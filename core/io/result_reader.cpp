@@ -66,31 +66,44 @@ Result<Handle> open(const fs::path& file) {
   return handle;
 }
 
+// A line's or probe's name: one path component.
+Status check_record_name(const std::string& kind, std::string_view name) {
+  if (name.empty() || name.find('/') != std::string_view::npos) {
+    return Status(StatusCode::kInvalidArgument,
+                  kind + " name \"" + std::string(name) + "\" must be non-empty and without '/'");
+  }
+  return {};
+}
+
+// Whether the open file has /<plural>/<name>: kNotFound otherwise, listing the
+// records of that kind it has.
+Status find_record(hid_t f, const fs::path& file, const std::string& kind,
+                   const std::string& plural, std::string_view name) {
+  const std::string top = "/" + plural, group = top + "/" + std::string(name);
+  Result<Handle> all = hdf5::open_group(f, top);
+  if (!all.ok()) {
+    return about(file, Status(StatusCode::kNotFound,
+                              "has no " + top + " group, so no " + kind + " " + std::string(name)));
+  }
+  if (hdf5::exists(f, group)) return {};
+  std::string names;
+  for (const std::string& member : hdf5::members(all->get())) {
+    names += (names.empty() ? "" : ", ") + member;
+  }
+  return about(file, Status(StatusCode::kNotFound,
+                            "has no " + kind + " " + std::string(name) + " (" + group + "); its " +
+                                plural + ": " + (names.empty() ? std::string("none") : names)));
+}
+
 }  // namespace
 
 Result<LineRecord> read_line(const fs::path& file, std::string_view line) {
-  if (line.empty() || line.find('/') != std::string_view::npos) {
-    return Status(StatusCode::kInvalidArgument,
-                  "line name \"" + std::string(line) + "\" must be non-empty and without '/'");
-  }
+  LDEM_RETURN_IF_ERROR(check_record_name("line", line));
   Result<Handle> handle = open(file);
   if (!handle.ok()) return handle.status();
   const hid_t f = handle->get();
   const std::string group = "/lines/" + std::string(line);
-  Result<Handle> lines = hdf5::open_group(f, "/lines");
-  if (!lines.ok()) {
-    return about(file, Status(StatusCode::kNotFound,
-                              "has no /lines group, so no line " + std::string(line)));
-  }
-  if (!hdf5::exists(f, group)) {
-    std::string names;
-    for (const std::string& name : hdf5::members(lines->get())) {
-      names += (names.empty() ? "" : ", ") + name;
-    }
-    return about(file, Status(StatusCode::kNotFound,
-                              "has no line " + std::string(line) + " (" + group + "); its lines: " +
-                                  (names.empty() ? std::string("none") : names)));
-  }
+  LDEM_RETURN_IF_ERROR(find_record(f, file, "line", "lines", line));
 
   LineRecord record;
   record.name = std::string(line);
@@ -123,24 +136,12 @@ Result<LineRecord> read_line(const fs::path& file, std::string_view line) {
 }
 
 Result<ProbeRecord> read_probe(const fs::path& file, std::string_view probe) {
-  if (probe.empty() || probe.find('/') != std::string_view::npos) {
-    return Status(StatusCode::kInvalidArgument,
-                  "probe name \"" + std::string(probe) + "\" must be non-empty and without '/'");
-  }
+  LDEM_RETURN_IF_ERROR(check_record_name("probe", probe));
   Result<Handle> handle = open(file);
   if (!handle.ok()) return handle.status();
   const hid_t f = handle->get();
   const std::string group = "/probes/" + std::string(probe);
-  if (!hdf5::exists(f, "/probes") || !hdf5::exists(f, group)) {
-    Result<std::vector<std::string>> names = record_names(file, "probes");
-    std::string listed;
-    for (const std::string& name : names.ok() ? names.value() : std::vector<std::string>{}) {
-      listed += (listed.empty() ? "" : ", ") + name;
-    }
-    return about(file, Status(StatusCode::kNotFound,
-                              "has no probe " + std::string(probe) + " (" + group +
-                                  "); its probes: " + (listed.empty() ? "none" : listed)));
-  }
+  LDEM_RETURN_IF_ERROR(find_record(f, file, "probe", "probes", probe));
   ProbeRecord record;
   record.name = std::string(probe);
   Result<Handle> g = hdf5::open_group(f, group);

@@ -27,6 +27,14 @@ std::pair<std::int64_t, std::int64_t> index_range(double lo, double hi, double o
 Vec3 to_vec(const v1::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Box to_box(const v1::Box& b) { return {to_vec(b.min()), to_vec(b.max())}; }
 
+std::vector<bool> used_materials(const Model& model) {
+  std::vector<bool> used(model.materials.size(), false);
+  for (const std::uint16_t m : model.cell_material) {
+    if (m != kRemovedCell) used[m] = true;
+  }
+  return used;
+}
+
 bool is_finite(const Vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }

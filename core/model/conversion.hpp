@@ -30,6 +30,8 @@ struct CellRange {
   std::array<std::pair<std::int64_t, std::int64_t>, 3> axis;
   bool empty() const;
 };
+/// Whether each material is the material of some (not removed) cell.
+std::vector<bool> used_materials(const Model& model);
 /// Cells whose centres lie in the box (inclusive, 1e-9 L tolerance).
 CellRange cells_in(const DomainModel& d, const Box& b);
 /// Whether the box holds any node (corner or centre), as assemble() tests them.

@@ -77,10 +77,7 @@ void derive_report(Conversion& c) {
   r.memory_estimate_bytes = estimate_state_bytes(g, damage, dilatation);
   r.result_estimate_bytes = estimate_result_bytes(c.model, estimate_steps(c.model));
 
-  std::vector<bool> used(c.model.materials.size(), false);
-  for (const std::uint16_t m : c.model.cell_material) {
-    if (m != kRemovedCell) used[m] = true;
-  }
+  const std::vector<bool> used = used_materials(c.model);
   for (std::size_t i = 0; i < c.model.materials.size(); ++i) {
     const MaterialModel& m = c.model.materials[i];
     const std::string label = at("materials", static_cast<int>(i)) + " (" + m.name + ")";

@@ -142,6 +142,12 @@ struct LineProbeModel {
   std::string name;
   Vec3 start, end;
   std::uint32_t count = 2;
+  /// The k-th of the `count` evenly spaced points, start and end included.
+  Vec3 point(std::uint32_t k) const {
+    const double w = double(k) / double(count - 1);
+    return {start.x + w * (end.x - start.x), start.y + w * (end.y - start.y),
+            start.z + w * (end.z - start.z)};
+  }
 };
 
 struct OutputsModel {

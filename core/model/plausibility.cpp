@@ -34,14 +34,6 @@ constexpr double kSmallStrainLimit = 0.05;
 // bars under it in the first steps: no softening is resolved.
 constexpr double kStrengthOvershoot = 100;
 
-std::vector<bool> used_materials(const Model& m) {
-  std::vector<bool> used(m.materials.size(), false);
-  for (const std::uint16_t i : m.cell_material) {
-    if (i != kRemovedCell) used[i] = true;
-  }
-  return used;
-}
-
 void warn_material_ranges(Conversion& c, const std::vector<bool>& used) {
   for (std::size_t i = 0; i < c.model.materials.size(); ++i) {
     const MaterialModel& m = c.model.materials[i];
@@ -201,14 +193,6 @@ double earliest_arrival(const Model& m, const Vec3& p, double fastest) {
   return earliest;
 }
 
-// The k-th of a line's evenly spaced points.
-Vec3 line_point(const LineProbeModel& line, std::uint32_t k) {
-  const double s = double(k) / double(line.count - 1);
-  return {line.start.x + s * (line.end.x - line.start.x),
-          line.start.y + s * (line.end.y - line.start.y),
-          line.start.z + s * (line.end.z - line.start.z)};
-}
-
 std::string name_list(const std::vector<std::string>& names) {
   std::string text;
   const std::size_t shown = std::min<std::size_t>(names.size(), 6);
@@ -236,7 +220,7 @@ void warn_unreached_outputs(Conversion& c, const std::vector<bool>& used) {
   for (const LineProbeModel& line : c.model.outputs.lines) {
     std::uint32_t unreached = 0;
     for (std::uint32_t k = 0; k < line.count; ++k) {
-      unreached += earliest_arrival(c.model, line_point(line, k), fastest) > end;
+      unreached += earliest_arrival(c.model, line.point(k), fastest) > end;
     }
     if (unreached > 0) {
       c.warn("outputs.lines (" + line.name + "): no wave reaches " + std::to_string(unreached) +
@@ -292,7 +276,7 @@ void warn_absorbing_layer(Conversion& c) {
   for (const LineProbeModel& line : c.model.outputs.lines) {
     std::uint32_t inside = 0;
     for (std::uint32_t k = 0; k < line.count; ++k) {
-      inside += inside_layer(c.model, line_point(line, k)).has_value();
+      inside += inside_layer(c.model, line.point(k)).has_value();
     }
     if (inside > 0) {
       c.warn("outputs.lines (" + line.name + "): " + std::to_string(inside) + " of its " +

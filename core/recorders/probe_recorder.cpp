@@ -24,11 +24,7 @@ ProbeRecorder::ProbeRecorder(const Model& model, const Lattice& lattice)
     LineRecord r;
     r.name = line.name;
     for (std::uint32_t p = 0; p < line.count; ++p) {
-      const double w = double(p) / double(line.count - 1);
-      const Vec3 point{line.start.x + w * (line.end.x - line.start.x),
-                       line.start.y + w * (line.end.y - line.start.y),
-                       line.start.z + w * (line.end.z - line.start.z)};
-      r.nodes.push_back(record_node(lattice, point));
+      r.nodes.push_back(record_node(lattice, line.point(p)));
       watched_.push_back({r.nodes.back().node.kind, lattice.grid.slot(r.nodes.back().node), {}});
     }
     lines_.push_back(std::move(r));
@@ -48,26 +44,30 @@ Status ProbeRecorder::after_step(const Simulation& sim, bool /*last_step*/) {
   if (!clock_.due(t)) return {};
   clock_.mark(t);
   std::size_t w = 0;
-  auto sample = [&](std::vector<std::array<double, 3>>& u, std::vector<std::array<double, 3>>& v) {
+  using Rows = std::vector<std::array<double, 3>>;
+  // Lines record no acceleration (`a` null).
+  auto sample = [&](Rows& u, Rows& v, Rows* a) {
     const Watched& node = watched_[w++];
     const NodeState& s = sim.state().nodes(node.kind);
     u.push_back({s.u[0][node.slot], s.u[1][node.slot], s.u[2][node.slot]});
     v.push_back({0.5 * (node.v_old[0] + s.v[0][node.slot]),
                  0.5 * (node.v_old[1] + s.v[1][node.slot]),
                  0.5 * (node.v_old[2] + s.v[2][node.slot])});
+    if (a != nullptr) {
+      a->push_back({(s.v[0][node.slot] - node.v_old[0]) / sim.dt(),
+                    (s.v[1][node.slot] - node.v_old[1]) / sim.dt(),
+                    (s.v[2][node.slot] - node.v_old[2]) / sim.dt()});
+    }
   };
   for (ProbeRecord& p : probes_) {
-    const Watched& node = watched_[w];
-    const NodeState& s = sim.state().nodes(node.kind);
-    p.acceleration.push_back({(s.v[0][node.slot] - node.v_old[0]) / sim.dt(),
-                              (s.v[1][node.slot] - node.v_old[1]) / sim.dt(),
-                              (s.v[2][node.slot] - node.v_old[2]) / sim.dt()});
     p.time.push_back(t);
-    sample(p.displacement, p.velocity);
+    sample(p.displacement, p.velocity, &p.acceleration);
   }
   for (LineRecord& line : lines_) {
     line.time.push_back(t);
-    for (std::size_t p = 0; p < line.nodes.size(); ++p) sample(line.displacement, line.velocity);
+    for (std::size_t p = 0; p < line.nodes.size(); ++p) {
+      sample(line.displacement, line.velocity, nullptr);
+    }
   }
   return {};
 }

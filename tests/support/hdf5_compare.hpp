@@ -75,6 +75,21 @@ struct VisitState {
   std::string object_path;
 };
 
+/// The names of the dimension scales attached to dimension `dim` of a dataset.
+inline std::vector<std::string> scale_names(hid_t dataset, unsigned dim) {
+  std::vector<std::string> names;
+  H5DSiterate_scales(
+      dataset, dim, nullptr,
+      [](hid_t, unsigned, hid_t scale, void* out) -> herr_t {
+        char name[256] = {};
+        H5DSget_scale_name(scale, name, sizeof name);
+        static_cast<std::vector<std::string>*>(out)->push_back(name);
+        return 0;
+      },
+      &names);
+  return names;
+}
+
 /// The dimension scales' bookkeeping holds object references, whose bytes are
 /// file addresses (and, read as variable-length data, memory pointers): a
 /// dataset's DIMENSION_LIST is described by the names of the scales on each
@@ -94,15 +109,7 @@ inline std::string describe_scales(hid_t location, const char* name) {
   H5Sclose(space);
   for (int d = 0; d < rank; ++d) {
     out += " |";
-    H5DSiterate_scales(
-        location, unsigned(d), nullptr,
-        [](hid_t, unsigned, hid_t scale, void* text) -> herr_t {
-          char scale_name[256] = {};
-          H5DSget_scale_name(scale, scale_name, sizeof scale_name);
-          *static_cast<std::string*>(text) += std::string(" ") + scale_name;
-          return 0;
-        },
-        &out);
+    for (const std::string& scale : scale_names(location, unsigned(d))) out += " " + scale;
   }
   return out;
 }

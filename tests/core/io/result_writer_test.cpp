@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
-#include <hdf5_hl.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -19,6 +18,7 @@
 #include "lattice/lattice.hpp"
 #include "model/model.hpp"
 #include "recorders/records.hpp"
+#include "support/hdf5_compare.hpp"
 
 namespace ldem {
 namespace {
@@ -265,17 +265,8 @@ RunInfo make_info() {
 // "" when none is.
 std::string scale_of(hid_t file, const std::string& dataset, unsigned dim) {
   Id d{H5Dopen2(file, dataset.c_str(), H5P_DEFAULT), H5Dclose};
-  std::string name;
-  H5DSiterate_scales(
-      d, dim, nullptr,
-      [](hid_t, unsigned, hid_t scale, void* out) -> herr_t {
-        char text[64] = {};
-        H5DSget_scale_name(scale, text, sizeof text);
-        *static_cast<std::string*>(out) = text;
-        return 1;
-      },
-      &name);
-  return name;
+  const std::vector<std::string> names = testing::detail::scale_names(d, dim);
+  return names.empty() ? "" : names.front();
 }
 
 class ResultWriterTest : public ::testing::Test {

@@ -38,13 +38,17 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: ldem_bench [--quick] [--json] [--filter TEXT]\n"
+    "usage: ldem_bench [--quick] [--json] [--filter TEXT] [--anchor PATH] [--repeats N]\n"
     "  Prints the LDEM time loop's speed (bar updates per second) and memory (bytes per\n"
     "  node) for Simulation 1's lattice, one 10x larger, four sizes, and Simulation 1 end\n"
     "  to end; each case in its own child process. Speeds are figures, never pass/fail.\n"
     "  --quick        tiny lattices only (the CI smoke run)\n"
     "  --json         one JSON array of records instead of one record per line\n"
     "  --filter TEXT  only the cases whose \"lattice/variant\" contains TEXT\n"
+    "  --anchor PATH  run this anchor kernel (../shared/bench/anchor_kernel.cpp, built as\n"
+    "                 build/release/bench/anchor_kernel) just before every kernel case, on\n"
+    "                 the same cells and threads, and print ratio_to_anchor records\n"
+    "  --repeats N    run the whole list N times, interleaved (round 0, 1, ...)\n"
     "  --help, -h     this text\n";
 
 using Clock = std::chrono::steady_clock;
@@ -123,7 +127,7 @@ void print_kernel_record(const Case& c, std::uint64_t nodes, std::uint64_t bars,
       double(bars) / seconds_per_step, resident_bytes / double(nodes), extra);
 }
 
-// The hand-tuned anchor on the same cells (reference_kernel.hpp).
+// The project's hand-tuned reference kernel on the same cells (reference_kernel.hpp).
 void run_reference_case(const Case& c) {
   const ldem::bench::ReferenceTiming t =
       ldem::bench::time_reference_kernel(c.nx, c.ny, c.nz, c.threads, c.steps);
@@ -200,10 +204,10 @@ void run_e2e_case(const Case& c) {
   std::printf(
       "{\"lattice\": \"sim1\", \"variant\": \"%s\", \"threads\": %d, \"nodes\": %llu, \"bars\": "
       "%llu, \"steps\": %llu, \"wall_seconds\": %.4g, \"validate_seconds\": %.4g, "
-      "\"bar_updates_per_second\": %.6g, \"bytes_per_node\": %.1f}\n",
+      "\"kernel_seconds\": %.4g, \"bar_updates_per_second\": %.6g, \"bytes_per_node\": %.1f}\n",
       c.variant.c_str(), c.threads, static_cast<unsigned long long>(model->report.nodes),
       static_cast<unsigned long long>(model->report.bars),
-      static_cast<unsigned long long>(out->info.steps), total, validate_s,
+      static_cast<unsigned long long>(out->info.steps), total, validate_s, out->info.kernel_seconds,
       double(out->info.steps) * double(model->report.bars) / total,
       peak_rss_bytes() / double(model->report.nodes));
 }
@@ -223,10 +227,11 @@ double number_field(const std::string& record, const std::string& key) {
                                  : std::strtod(record.c_str() + at + tag.size(), nullptr);
 }
 
-// Figures that relate two measurements of one run: each kernel's speed as a
-// ratio to the reference kernel on the same lattice and thread count, and
-// the share of the end-to-end time spent outside the kernel (wall time less
-// steps x the elastic kernel's seconds per step on Simulation 1's lattice).
+// Figures that relate measurements of one run: each kernel's speed as a ratio
+// to the reference kernel on the same lattice and thread count, a damage
+// kernel's to the elastic one it adds to, and the share of an end-to-end
+// run's wall time spent outside its own time steps (the run's kernel_seconds:
+// in the same process, so never negative).
 std::vector<std::string> derived_records(const std::vector<std::string>& records) {
   auto find = [&](const std::string& lattice, const std::string& variant, double threads) {
     for (const std::string& r : records) {
@@ -238,46 +243,51 @@ std::vector<std::string> derived_records(const std::vector<std::string>& records
   };
   std::vector<std::string> out;
   char line[512];
+  auto ratio = [&](const std::string& r, const std::string* to, const char* name) {
+    if (!to) return;
+    std::snprintf(
+        line, sizeof line,
+        "{\"lattice\": \"%s\", \"variant\": \"%s\", \"threads\": %g, \"%s\": %.3f}",
+        text_field(r, "lattice").c_str(), text_field(r, "variant").c_str(),
+        number_field(r, "threads"), name,
+        number_field(r, "bar_updates_per_second") / number_field(*to, "bar_updates_per_second"));
+    out.emplace_back(line);
+  };
   for (const std::string& r : records) {
     const std::string lattice = text_field(r, "lattice"), variant = text_field(r, "variant");
     const double threads = number_field(r, "threads");
     if (variant == "reference-nonlinear") continue;
     if (variant.rfind("e2e", 0) == 0) {
-      const std::string* kernel = find(lattice, "elastic-nonlinear", threads);
-      if (!kernel) continue;
-      const double inside = number_field(r, "steps") * number_field(*kernel, "seconds_per_step");
       std::snprintf(line, sizeof line,
                     "{\"lattice\": \"%s\", \"variant\": \"%s\", \"threads\": %g, "
                     "\"share_outside_kernel\": %.3f}",
                     lattice.c_str(), variant.c_str(), threads,
-                    1.0 - inside / number_field(r, "wall_seconds"));
+                    1.0 - number_field(r, "kernel_seconds") / number_field(r, "wall_seconds"));
       out.emplace_back(line);
       continue;
     }
-    const std::string* reference = find(lattice, "reference-nonlinear", threads);
-    if (!reference) continue;
-    std::snprintf(line, sizeof line,
-                  "{\"lattice\": \"%s\", \"variant\": \"%s\", \"threads\": %g, "
-                  "\"ratio_to_reference\": %.3f}",
-                  lattice.c_str(), variant.c_str(), threads,
-                  number_field(r, "bar_updates_per_second") /
-                      number_field(*reference, "bar_updates_per_second"));
-    out.emplace_back(line);
+    ratio(r, find(lattice, "reference-nonlinear", threads), "ratio_to_reference");
+    if (variant.rfind("damage", 0) == 0) {
+      ratio(r, find(lattice, "elastic-nonlinear" + variant.substr(6), threads), "ratio_to_elastic");
+    }
   }
   return out;
 }
 
-std::string run_child(const char* self, const Case& c) {
+// Runs argv with OMP_NUM_THREADS = threads (if > 0) and returns its
+// standard output, trailing newlines removed ("" if it did not run).
+std::string capture_output(const std::vector<std::string>& argv, int threads) {
   int fds[2];
   if (pipe(fds) != 0) return {};
   const pid_t pid = fork();
   if (pid == 0) {
     dup2(fds[1], STDOUT_FILENO);
     close(fds[0]);
-    const std::string dims =
-        std::to_string(c.nx) + "," + std::to_string(c.ny) + "," + std::to_string(c.nz);
-    execl(self, self, "--case", c.lattice.c_str(), dims.c_str(), c.variant.c_str(),
-          std::to_string(c.threads).c_str(), std::to_string(c.steps).c_str(), nullptr);
+    if (threads > 0) setenv("OMP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
     _exit(127);
   }
   close(fds[1]);
@@ -288,8 +298,79 @@ std::string run_child(const char* self, const Case& c) {
   close(fds[0]);
   int status = 0;
   waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return {};
   while (!out.empty() && out.back() == '\n') out.pop_back();
   return out;
+}
+
+std::string run_child(const char* self, const Case& c) {
+  const std::string dims =
+      std::to_string(c.nx) + "," + std::to_string(c.ny) + "," + std::to_string(c.nz);
+  return capture_output({self, "--case", c.lattice, dims, c.variant, std::to_string(c.threads),
+                         std::to_string(c.steps)},
+                        0);
+}
+
+bool is_kernel_case(const Case& c) {
+  return c.variant.rfind("e2e", 0) != 0 && c.variant != "reference-nonlinear";
+}
+
+// The number after `key` on the first line of `output` that starts with
+// `line_start`; NaN if there is none.
+double anchor_figure(const std::string& output, const std::string& line_start,
+                     const std::string& key) {
+  std::size_t begin = 0;
+  while (begin < output.size()) {
+    const std::size_t end = std::min(output.find('\n', begin), output.size());
+    const std::string line = output.substr(begin, end - begin);
+    const std::size_t at = line.find(key);
+    if (line.rfind(line_start, 0) == 0 && at != std::string::npos) {
+      return std::strtod(line.c_str() + at + key.size(), nullptr);
+    }
+    begin = end + 1;
+  }
+  return std::nan("");
+}
+
+// The anchor kernel (../shared/bench/anchor_kernel.cpp) on the cells of case
+// c, nonlinear, with c's threads: its record, or "" if it failed. Its --ny is
+// our z and its --nz our y. About 2.5e8 bar updates a repetition, median of 3.
+std::string run_anchor(const std::string& anchor, const Case& c) {
+  const double bars = double(ldem::LatticeGrid(c.nx, c.ny, c.nz).bar_count());
+  const int steps = int(std::clamp(2.5e8 / bars, 5.0, 400.0));
+  const std::string out = capture_output(
+      {anchor, "--nl", "--nx", std::to_string(c.nx), "--ny", std::to_string(c.nz), "--nz",
+       std::to_string(c.ny), "--steps", std::to_string(steps), "--reps", "3"},
+      c.threads);
+  const double rate = anchor_figure(out, "RESULT", "bar_updates_per_s=");
+  const double bytes = anchor_figure(out, "allocated", "MB = ");
+  if (!std::isfinite(rate)) return {};
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "{\"lattice\": \"%s\", \"variant\": \"anchor-nonlinear\", \"threads\": %d, "
+                "\"beside\": \"%s\", \"steps\": %d, \"bar_updates_per_second\": %.6g, "
+                "\"allocated_bytes_per_node\": %.1f}",
+                c.lattice.c_str(), c.threads, c.variant.c_str(), steps, rate, bytes);
+  return line;
+}
+
+// A kernel case's speed over the anchor's measured just before it.
+std::string anchor_ratio(const std::string& record, const std::string& anchor_record) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "{\"lattice\": \"%s\", \"variant\": \"%s\", \"threads\": %g, "
+                "\"ratio_to_anchor\": %.3f}",
+                text_field(record, "lattice").c_str(), text_field(record, "variant").c_str(),
+                number_field(record, "threads"),
+                number_field(record, "bar_updates_per_second") /
+                    number_field(anchor_record, "bar_updates_per_second"));
+  return line;
+}
+
+// `record` with "round": r first (when the list runs more than once).
+std::string in_round(const std::string& record, int round, int repeats) {
+  if (repeats == 1 || record.empty()) return record;
+  return "{\"round\": " + std::to_string(round) + ", " + record.substr(1);
 }
 
 }  // namespace
@@ -312,7 +393,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   bool json = false, quick = false;
-  std::string filter;
+  std::string filter, anchor;
+  int repeats = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--json") {
@@ -321,6 +403,10 @@ int main(int argc, char** argv) {
       quick = true;
     } else if (arg == "--filter" && i + 1 < argc) {
       filter = argv[++i];
+    } else if (arg == "--anchor" && i + 1 < argc) {
+      anchor = argv[++i];
+    } else if (arg == "--repeats" && i + 1 < argc && std::atoi(argv[i + 1]) > 0) {
+      repeats = std::atoi(argv[++i]);
     } else if (arg == "--help" || arg == "-h") {
       std::printf("%s", kUsage);
       return 0;
@@ -357,21 +443,36 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<std::string> records;
-  for (const Case& c : cases) {
-    if (!filter.empty() && (c.lattice + "/" + c.variant).find(filter) == std::string::npos)
-      continue;
-    const std::string r = run_child(argv[0], c);
-    if (r.empty()) {
-      std::fprintf(stderr, "case %s %s failed\n", c.lattice.c_str(), c.variant.c_str());
-      return 1;
-    }
-    records.push_back(r);
-    if (!json) std::printf("%s\n", r.c_str());
+  auto emit = [&](const std::string& record) {
+    records.push_back(record);
+    if (!json) std::printf("%s\n", record.c_str());
     std::fflush(stdout);
-  }
-  for (const std::string& r : derived_records(records)) {
-    records.push_back(r);
-    if (!json) std::printf("%s\n", r.c_str());
+  };
+  for (int round = 0; round < repeats; ++round) {
+    std::vector<std::string> measured;  // this round's, for the derived records
+    for (const Case& c : cases) {
+      if (!filter.empty() && (c.lattice + "/" + c.variant).find(filter) == std::string::npos)
+        continue;
+      std::string anchor_record;
+      if (!anchor.empty() && is_kernel_case(c)) {
+        anchor_record = run_anchor(anchor, c);
+        if (anchor_record.empty()) {
+          std::fprintf(stderr, "error: --anchor %s: no RESULT line with bar_updates_per_s\n",
+                       anchor.c_str());
+          return 1;
+        }
+        emit(in_round(anchor_record, round, repeats));
+      }
+      const std::string r = run_child(argv[0], c);
+      if (r.empty()) {
+        std::fprintf(stderr, "case %s %s failed\n", c.lattice.c_str(), c.variant.c_str());
+        return 1;
+      }
+      measured.push_back(r);
+      emit(in_round(r, round, repeats));
+      if (!anchor_record.empty()) emit(in_round(anchor_ratio(r, anchor_record), round, repeats));
+    }
+    for (const std::string& r : derived_records(measured)) emit(in_round(r, round, repeats));
   }
   if (json) {
     std::printf("[\n");

@@ -509,6 +509,7 @@ Status write_run(hid_t file, const RunInfo& info) {
   LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "steps", info.steps));
   LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "end_time", info.end_time));
   LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "wall_seconds", info.wall_seconds));
+  LDEM_RETURN_IF_ERROR(hdf5::write_scalar_attribute(g, "kernel_seconds", info.kernel_seconds));
   LDEM_RETURN_IF_ERROR(
       hdf5::write_scalar_attribute(g, "threads", static_cast<std::int32_t>(info.threads)));
   LDEM_RETURN_IF_ERROR(

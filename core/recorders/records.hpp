@@ -92,6 +92,7 @@ struct RunInfo {
   std::uint64_t steps = 0;
   double end_time = 0;  // s: simulated time reached
   double wall_seconds = 0;
+  double kernel_seconds = 0;  // of wall_seconds, in the time steps (Simulation::compute_step)
   int threads = 1;
   double bar_updates_per_second = 0;
   double max_relative_residual = 0;  // max |residual| / max(external work so far)

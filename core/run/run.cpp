@@ -92,6 +92,7 @@ Result<RunOutcome> run(const RunRequest& request, Prepared prepared, RunObserver
   const auto loop_start = Clock::now();
   auto last_progress = loop_start;
   auto last_checkpoint = loop_start;
+  double kernel_seconds = 0;
   for (std::uint64_t n = first_step; n < steps; ++n) {
     if (stop.stop_requested()) {
       // A last checkpoint, so that a run stopped for a shutdown loses nothing.
@@ -102,7 +103,9 @@ Result<RunOutcome> run(const RunRequest& request, Prepared prepared, RunObserver
       return Status(StatusCode::kCancelled, "run cancelled at step " + std::to_string(n));
     }
     for (Recorder* r : recorders) r->before_step(sim);
+    const auto step_start = Clock::now();
     sim.compute_step();
+    kernel_seconds += std::chrono::duration<double>(Clock::now() - step_start).count();
     for (Recorder* r : recorders) {
       Status s = r->after_step(sim, n + 1 == steps);
       if (!s.ok()) return s;
@@ -144,6 +147,7 @@ Result<RunOutcome> run(const RunRequest& request, Prepared prepared, RunObserver
   out.info.steps = steps;
   out.info.end_time = sim.time();
   out.info.threads = omp_get_max_threads();
+  out.info.kernel_seconds = kernel_seconds;
   out.info.bar_updates_per_second =
       loop_seconds > 0 ? double(steps - first_step) * double(model.report.bars) / loop_seconds : 0;
   out.info.max_relative_residual = energy.max_relative_residual();

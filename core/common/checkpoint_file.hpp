@@ -25,7 +25,8 @@ namespace ldem {
 static_assert(std::endian::native == std::endian::little,
               "checkpoints store arrays in the host's byte order, which must be little-endian");
 
-inline constexpr std::uint32_t kCheckpointFormatVersion = 3;  // 3: probes keep acceleration
+// 3: probes keep acceleration; 4: rows padded to whole vectors (LatticeGrid::row_stride)
+inline constexpr std::uint32_t kCheckpointFormatVersion = 4;
 
 /// The element type of a stored array (its code is on disk: never renumber).
 enum class CheckpointType : std::uint8_t {

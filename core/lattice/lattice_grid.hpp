@@ -25,11 +25,15 @@ struct NodeRef {
 
 struct LatticeGrid {
   std::uint32_t nx = 0, ny = 0, nz = 0;
-  std::size_t row_stride = 0;  // slots per row, a multiple of 8 (one cache line of doubles)
+  // Slots per row, a multiple of 8 (one cache line of doubles): the ghost,
+  // the nodes, padding to a multiple of 8 nodes and one more line, so that
+  // the kernel's vector sweep (up to 8 lanes) runs over whole vectors and
+  // reads its +x neighbours within the row.
+  std::size_t row_stride = 0;
 
   LatticeGrid() = default;
   LatticeGrid(std::uint32_t cx, std::uint32_t cy, std::uint32_t cz)
-      : nx(cx), ny(cy), nz(cz), row_stride(((cx + 3 + 7) / 8) * 8) {}
+      : nx(cx), ny(cy), nz(cz), row_stride(((cx + 1 + 7) / 8) * 8 + 8) {}
 
   std::size_t corner_rows() const { return std::size_t{ny + 1} * (nz + 1); }
   std::size_t centre_rows() const { return std::size_t{ny} * nz; }

@@ -16,64 +16,242 @@
 
 #include <array>
 #include <cmath>
+#include <experimental/simd>
 #include <initializer_list>
 #include <vector>
 
 namespace ldem {
 namespace {
 
+// The sweeps run over whole vectors of doubles, written out with
+// std::experimental::simd: the float stiffness is loaded and widened, so
+// that every double value fills one register (GCC's auto-vectoriser sizes
+// such mixed loops for a register of floats: every double then takes two and
+// the intermediates spill, 113 spills an iteration on AVX-512). Rows are
+// padded to whole vectors (LatticeGrid::row_stride); the lanes beyond the
+// row's nodes see ghost slots (zero stiffness, mass and displacement) and
+// write zeros to the ghosts.
+namespace stdx = std::experimental;
+using Lanes = stdx::native_simd<double>;
+using FloatLanes = stdx::rebind_simd_t<float, Lanes>;
+constexpr std::size_t kLanes = Lanes::size();
+static_assert(kLanes <= 8, "LatticeGrid::row_stride pads rows for up to 8 lanes");
+
+inline Lanes load(const double* p) { return Lanes(p, stdx::element_aligned); }
+inline Lanes load(const float* p) {
+  return stdx::static_simd_cast<Lanes>(FloatLanes(p, stdx::element_aligned));
+}
+inline void store(const Lanes& v, double* p) { v.copy_to(p, stdx::element_aligned); }
+
+// The bar vector's component S h (S = -2 .. 2, h = L/2); zero is folded at
+// compile time, and so is adding it (0.0 + a is not a for a = -0.0, so the
+// compiler would keep that addition).
+template <int S>
+[[gnu::always_inline]] inline Lanes plus_component(double h, const Lanes& a) {
+  if constexpr (S == 0) {
+    return a;
+  } else {
+    return double(S) * h + a;
+  }
+}
+template <int S>
+[[gnu::always_inline]] inline Lanes times(const Lanes& a) {
+  if constexpr (S == 0) {
+    return Lanes(0.0);
+  } else {
+    return double(S) * a;
+  }
+}
+
+// (The per-bar and per-node functions are always inlined: a call left in the
+// sweep's simd loop keeps it from vectorising, and GCC's inliner gives up on
+// some of the 14-bar loops.)
 // A bar end seen from node A: the bar vector X = (SX, SY, SZ) * h points
-// from A to B. Nonlinear: the axial force k (l - L0) along the current bar,
-// with l^2 - L0^2 = 2 X.du + du.du so that small strains keep their digits.
+// from A to B. Nonlinear: the axial force k (l - L0) along the current bar
+// d = X + du, as k (l^2 - L0^2) / ((l + L0) l) with l^2 - L0^2 = du.(X + d)
+// (bar_elongation.hpp), which keeps the digits of small strains.
+// Linearised: k (X.du) X / L0^2 = S (k h^2 / L0^2) (S.du) per component.
 // With damage, a bar in tension has the secant stiffness w k (bar_law.hpp);
 // the sign test uses operands that are exact negations at the two ends, so
 // both ends agree. With kDilatation, q is the sum of the two ends' bar
 // loads (dilatation.hpp): the force q d along the current bar (q X linearised).
+// `shape` is L0 (nonlinear) or h^2 / L0^2 (linearised).
 template <bool kNonlinear, bool kDamage, bool kDilatation, int SX, int SY, int SZ>
-inline void add_bar_end(double kb, double w, double h, double l0, double inv_l0_sq, double q,
-                        double ax, double ay, double az, double bx, double by, double bz,
-                        double& fx, double& fy, double& fz) {
-  const double x0 = SX * h, x1 = SY * h, x2 = SZ * h;
-  const double dux = bx - ax, duy = by - ay, duz = bz - az;
+[[gnu::always_inline]] inline void add_bar_end(Lanes kb, const Lanes& w, double h, double shape,
+                                               const Lanes& q, const Lanes& ax, const Lanes& ay,
+                                               const Lanes& az, const Lanes& bx, const Lanes& by,
+                                               const Lanes& bz, Lanes& fx, Lanes& fy, Lanes& fz) {
+  const Lanes dux = bx - ax, duy = by - ay, duz = bz - az;
   if constexpr (kNonlinear) {
-    const double dx = x0 + dux, dy = x1 + duy, dz = x2 + duz;
-    const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double stretch =
-        2.0 * (x0 * dux + x1 * duy + x2 * duz) + (dux * dux + duy * duy + duz * duz);
-    if constexpr (kDamage) kb *= stretch > 0 ? w : 1.0;
-    double s = kb * stretch / ((l + l0) * l);
+    const Lanes dx = plus_component<SX>(h, dux), dy = plus_component<SY>(h, duy),
+                dz = plus_component<SZ>(h, duz);
+    const Lanes length_sq = dx * dx + dy * dy + dz * dz;
+    const Lanes l = stdx::sqrt(length_sq);
+    const Lanes stretch = dux * plus_component<SX>(h, dx) + duy * plus_component<SY>(h, dy) +
+                          duz * plus_component<SZ>(h, dz);
+    if constexpr (kDamage) stdx::where(stretch > 0.0, kb) = kb * w;
+    Lanes s = kb * stretch / (length_sq + shape * l);
     if constexpr (kDilatation) s += q;
     fx += s * dx;
     fy += s * dy;
     fz += s * dz;
   } else {
-    const double projection = x0 * dux + x1 * duy + x2 * duz;
-    if constexpr (kDamage) kb *= projection > 0 ? w : 1.0;
-    double s = kb * projection * inv_l0_sq;
-    if constexpr (kDilatation) s += q;
-    fx += s * x0;
-    fy += s * x1;
-    fz += s * x2;
+    const Lanes projection = times<SX>(dux) + times<SY>(duy) + times<SZ>(duz);
+    if constexpr (kDamage) stdx::where(projection > 0.0, kb) = kb * w;
+    Lanes s = kb * shape * projection;
+    if constexpr (kDilatation) s += q * h;
+    fx += times<SX>(s);
+    fy += times<SY>(s);
+    fz += times<SZ>(s);
   }
 }
 
-// kVol: a diagonal of the dilatation lattice, q_self the node's own bar load;
-// an absent bar (zero stiffness) carries none.
+// The bar ends of family `e` at lanes i.. of the row. kVol: a diagonal of
+// the dilatation lattice, q_self the node's own bar load; an absent bar (zero
+// stiffness) carries none.
 template <bool kNL, bool kDmg, int SX, int SY, int SZ, bool kVol = false>
-inline void add_end(const Ends& e, std::size_t i, double h, double l0, double ax, double ay,
-                    double az, double& fx, double& fy, double& fz, double q_self = 0) {
+[[gnu::always_inline]] inline void add_end(const Ends& e, std::size_t i, double h, double l0,
+                                           const Lanes& ax, const Lanes& ay, const Lanes& az,
+                                           Lanes& fx, Lanes& fy, Lanes& fz,
+                                           const Lanes& q_self = Lanes(0.0)) {
+  const Lanes k = load(e.k + i);
+  Lanes q(0.0);
+  if constexpr (kVol) {
+    q = q_self + load(e.q + i);
+    stdx::where(k == 0.0, q) = 0.0;
+  }
   add_bar_end<kNL, kDmg, kVol, SX, SY, SZ>(
-      e.k_reference * static_cast<double>(e.k[i]), kDmg ? static_cast<double>(e.w[i]) : 1.0, h, l0,
-      1.0 / (l0 * l0), kVol ? (e.k[i] != 0.0f ? q_self + e.q[i] : 0.0) : 0.0, ax, ay, az, e.b.x[i],
-      e.b.y[i], e.b.z[i], fx, fy, fz);
+      e.k_reference * k, kDmg ? load(e.w + i) : Lanes(1.0), h, kNL ? l0 : h * h / (l0 * l0), q, ax,
+      ay, az, load(e.b.x + i), load(e.b.y + i), load(e.b.z + i), fx, fy, fz);
+}
+
+// The central-difference update of one row, fused into its force sweep:
+// v^{n+1/2} = a v + b F, u^{n+1} = u + dt v^{n+1/2} and the ledger's
+// sum c dt vbar^2 (material, and absorbing layer with kLayer). Pointers at
+// the row's node 0; a DOF held across the row gets v = 0.
+struct RowUpdate {
+  const double* a;
+  const double* b;
+  const double* damping_dt;
+  const double* layer_damping_dt;
+  double* v[3];
+  double* u_next[3];
+  bool held[3];
+  double dt;
+};
+
+// Row r of node coefficients c and node state s (null without a layer).
+RowUpdate row_update(std::size_t r, std::size_t row_stride, const NodeCoefficients& c, NodeState& s,
+                     double dt) {
+  const std::size_t o = r * row_stride + 1;
+  const unsigned held = c.row_held[r];
+  return {c.a.data() + o,
+          c.b.data() + o,
+          c.damping_dt.data() + o,
+          c.layer_damping_dt.empty() ? nullptr : c.layer_damping_dt.data() + o,
+          {s.v[0].data() + o, s.v[1].data() + o, s.v[2].data() + o},
+          {s.u_next[0].data() + o, s.u_next[1].data() + o, s.u_next[2].data() + o},
+          {(held & 1u) != 0, (held & 2u) != 0, (held & 4u) != 0},
+          dt};
+}
+
+// The row's update operands as restrict pointers, taken before the sweep's
+// loop: through the struct, every store could change the pointers, and the
+// loop would not vectorise.
+struct NodeUpdate {
+  const double* __restrict a;
+  const double* __restrict b;
+  const double* __restrict damping_dt;
+  const double* __restrict layer_damping_dt;
+  double* __restrict vx;
+  double* __restrict vy;
+  double* __restrict vz;
+  double* __restrict nx;
+  double* __restrict ny;
+  double* __restrict nz;
+  double keep_x, keep_y, keep_z;  // 0 where the row holds the axis, else 1
+  double dt;
+
+  explicit NodeUpdate(const RowUpdate& up)
+      : a(up.a),
+        b(up.b),
+        damping_dt(up.damping_dt),
+        layer_damping_dt(up.layer_damping_dt),
+        vx(up.v[0]),
+        vy(up.v[1]),
+        vz(up.v[2]),
+        nx(up.u_next[0]),
+        ny(up.u_next[1]),
+        nz(up.u_next[2]),
+        keep_x(up.held[0] ? 0.0 : 1.0),
+        keep_y(up.held[1] ? 0.0 : 1.0),
+        keep_z(up.held[2] ? 0.0 : 1.0),
+        dt(up.dt) {}
+
+  // The update of lanes i.. from their forces g: adds to the ledger's sums.
+  template <bool kLayer>
+  [[gnu::always_inline]] void apply(std::size_t i, const Lanes& ax, const Lanes& ay,
+                                    const Lanes& az, const Lanes& gx, const Lanes& gy,
+                                    const Lanes& gz, Lanes& dissipated, Lanes& absorbed) const {
+    const Lanes ai = load(a + i), bi = load(b + i);
+    const Lanes vx0 = load(vx + i), vy0 = load(vy + i), vz0 = load(vz + i);
+    const Lanes wx = keep_x * (ai * vx0 + bi * gx);
+    const Lanes wy = keep_y * (ai * vy0 + bi * gy);
+    const Lanes wz = keep_z * (ai * vz0 + bi * gz);
+    const Lanes mx = 0.5 * (vx0 + wx), my = 0.5 * (vy0 + wy), mz = 0.5 * (vz0 + wz);
+    const Lanes vbar2 = mx * mx + my * my + mz * mz;
+    dissipated += load(damping_dt + i) * vbar2;
+    if constexpr (kLayer) absorbed += load(layer_damping_dt + i) * vbar2;
+    store(wx, vx + i);
+    store(wy, vy + i);
+    store(wz, vz + i);
+    store(ax + dt * wx, nx + i);
+    store(ay + dt * wy, ny + i);
+    store(az + dt * wz, nz + i);
+  }
+};
+
+// The listed DOFs of row r (held ones, dashpots, mirror springs: their own
+// a, b and spring) redone after the sweep from their old velocities, saved
+// in `v_old` before it, and their share of the sums corrected. `f` holds the
+// sweep's internal forces of the row, u the row's displacements.
+template <bool kLayer>
+void redo_listed(std::size_t r, const NodeCoefficients& c, const RowUpdate& up,
+                 const std::vector<double>& v_old, const double* const (&f)[3],
+                 const double* const (&u)[3], StepDissipation& sums) {
+  const std::size_t begin = c.own_row_begin[r], offset = r * c.row_stride + 1;
+  for (std::size_t e = begin; e < c.own_row_begin[r + 1]; ++e) {
+    const NodeCoefficients::DofCoefficients& d = c.own[e];
+    const std::size_t i = d.slot - offset;
+    const double before = v_old[e - begin];
+    const double swept = up.v[d.axis][i];
+    const double w = d.a * before + d.b * (f[d.axis][i] - d.spring * u[d.axis][i]);
+    up.v[d.axis][i] = w;
+    up.u_next[d.axis][i] = u[d.axis][i] + up.dt * w;
+    const double change =
+        0.25 * ((before + w) * (before + w) - (before + swept) * (before + swept));
+    sums.damping += up.damping_dt[i] * change;
+    if constexpr (kLayer) sums.absorbed += up.layer_damping_dt[i] * change;
+  }
+}
+
+void save_listed(std::size_t r, const NodeCoefficients& c, const RowUpdate& up,
+                 std::vector<double>& v_old) {
+  const std::size_t begin = c.own_row_begin[r], offset = r * c.row_stride + 1;
+  v_old.resize(c.own_row_begin[r + 1] - begin);
+  for (std::size_t e = begin; e < c.own_row_begin[r + 1]; ++e) {
+    v_old[e - begin] = up.v[c.own[e].axis][c.own[e].slot - offset];
+  }
 }
 
 // Forces on the nx + 1 corner nodes of row (j, k), into f[0..nx], in one
-// fused pass: the 14 bar ends of each node accumulate in registers.
-template <bool kNL, bool kDmg, bool kVol>
-void gather_corner_row(const Lattice& lat, const RowAccess& rows, const DilatationLoads* loads,
-                       long j, long k, double* __restrict fx, double* __restrict fy,
-                       double* __restrict fz) {
+// fused pass: the 14 bar ends of each node accumulate in registers. With
+// kUpdate the nodes are updated in the same pass (`up`), and the sums returned.
+template <bool kNL, bool kDmg, bool kVol, bool kUpdate, bool kLayer>
+StepDissipation gather_corner_row(const Lattice& lat, const RowAccess& rows,
+                                  const DilatationLoads* loads, long j, long k,
+                                  double* __restrict fx, double* __restrict fy,
+                                  double* __restrict fz, const RowUpdate& up) {
   const std::size_t n = lat.grid.nx + 1;
   const double h = 0.5 * lat.cell_size, l = lat.cell_size, ld = std::sqrt(3.0) * h;
   const auto& ref = lat.reference_stiffness;
@@ -92,11 +270,12 @@ void gather_corner_row(const Lattice& lat, const RowAccess& rows, const Dilatati
   Ends d[8];
   corner_diagonals(lat, rows, j, k, kVol ? &loads->centre : nullptr, d);
   const double* q = kVol ? rows.corner_scalar(loads->corner, j, k) + 1 : nullptr;
-#pragma omp simd
-  for (std::size_t i = 0; i < n; ++i) {
-    const double ax = self.x[i], ay = self.y[i], az = self.z[i];
-    const double qi = kVol ? q[i] : 0.0;
-    double gx = 0, gy = 0, gz = 0;
+  const NodeUpdate update(up);
+  Lanes dissipated(0.0), absorbed(0.0);
+  for (std::size_t i = 0; i < n; i += kLanes) {
+    const Lanes ax = load(self.x + i), ay = load(self.y + i), az = load(self.z + i);
+    const Lanes qi = kVol ? load(q + i) : Lanes(0.0);
+    Lanes gx(0.0), gy(0.0), gz(0.0);
     add_end<kNL, kDmg, 2, 0, 0>(e[0], i, h, l, ax, ay, az, gx, gy, gz);
     add_end<kNL, kDmg, -2, 0, 0>(e[1], i, h, l, ax, ay, az, gx, gy, gz);
     add_end<kNL, kDmg, 0, 2, 0>(e[2], i, h, l, ax, ay, az, gx, gy, gz);
@@ -111,17 +290,21 @@ void gather_corner_row(const Lattice& lat, const RowAccess& rows, const Dilatati
     add_end<kNL, kDmg, -1, 1, -1, kVol>(d[5], i, h, ld, ax, ay, az, gx, gy, gz, qi);
     add_end<kNL, kDmg, 1, -1, -1, kVol>(d[6], i, h, ld, ax, ay, az, gx, gy, gz, qi);
     add_end<kNL, kDmg, -1, -1, -1, kVol>(d[7], i, h, ld, ax, ay, az, gx, gy, gz, qi);
-    fx[i] = gx;
-    fy[i] = gy;
-    fz[i] = gz;
+    store(gx, fx + i);
+    store(gy, fy + i);
+    store(gz, fz + i);
+    if constexpr (kUpdate) update.apply<kLayer>(i, ax, ay, az, gx, gy, gz, dissipated, absorbed);
   }
+  return {stdx::reduce(dissipated), stdx::reduce(absorbed)};
 }
 
-// Forces on the nx centre nodes of row (j, k), into f[0..nx-1].
-template <bool kNL, bool kDmg, bool kVol>
-void gather_centre_row(const Lattice& lat, const RowAccess& rows, const DilatationLoads* loads,
-                       long j, long k, double* __restrict fx, double* __restrict fy,
-                       double* __restrict fz) {
+// Forces on the nx centre nodes of row (j, k), into f[0..nx-1]; the mirror
+// springs are not in them (the caller adds them).
+template <bool kNL, bool kDmg, bool kVol, bool kUpdate, bool kLayer>
+StepDissipation gather_centre_row(const Lattice& lat, const RowAccess& rows,
+                                  const DilatationLoads* loads, long j, long k,
+                                  double* __restrict fx, double* __restrict fy,
+                                  double* __restrict fz, const RowUpdate& up) {
   const std::size_t n = lat.grid.nx;
   const double h = 0.5 * lat.cell_size, l = lat.cell_size, ld = std::sqrt(3.0) * h;
   const auto& ref = lat.reference_stiffness;
@@ -139,11 +322,12 @@ void gather_centre_row(const Lattice& lat, const RowAccess& rows, const Dilatati
       ends(rows.centre_bars(kCentreZ, j, k), 1, shift(rows.centre(j, k + 1), 1), ref[kCentreZ]),
       ends(rows.centre_bars(kCentreZ, j, k - 1), 1, shift(rows.centre(j, k - 1), 1), ref[kCentreZ]),
   };
-#pragma omp simd
-  for (std::size_t i = 0; i < n; ++i) {
-    const double ax = self.x[i], ay = self.y[i], az = self.z[i];
-    const double qi = kVol ? q[i] : 0.0;
-    double gx = 0, gy = 0, gz = 0;
+  const NodeUpdate update(up);
+  Lanes dissipated(0.0), absorbed(0.0);
+  for (std::size_t i = 0; i < n; i += kLanes) {
+    const Lanes ax = load(self.x + i), ay = load(self.y + i), az = load(self.z + i);
+    const Lanes qi = kVol ? load(q + i) : Lanes(0.0);
+    Lanes gx(0.0), gy(0.0), gz(0.0);
     add_end<kNL, kDmg, -1, -1, -1, kVol>(d[0], i, h, ld, ax, ay, az, gx, gy, gz, qi);
     add_end<kNL, kDmg, 1, -1, -1, kVol>(d[1], i, h, ld, ax, ay, az, gx, gy, gz, qi);
     add_end<kNL, kDmg, -1, 1, -1, kVol>(d[2], i, h, ld, ax, ay, az, gx, gy, gz, qi);
@@ -158,128 +342,45 @@ void gather_centre_row(const Lattice& lat, const RowAccess& rows, const Dilatati
     add_end<kNL, kDmg, 0, -2, 0>(e[3], i, h, l, ax, ay, az, gx, gy, gz);
     add_end<kNL, kDmg, 0, 0, 2>(e[4], i, h, l, ax, ay, az, gx, gy, gz);
     add_end<kNL, kDmg, 0, 0, -2>(e[5], i, h, l, ax, ay, az, gx, gy, gz);
-    fx[i] = gx;
-    fy[i] = gy;
-    fz[i] = gz;
+    store(gx, fx + i);
+    store(gy, fy + i);
+    store(gz, fz + i);
+    if constexpr (kUpdate) update.apply<kLayer>(i, ax, ay, az, gx, gy, gz, dissipated, absorbed);
   }
-  // Centre bars across symmetry faces, as springs on the normal DOF.
-  const std::size_t r = lat.grid.centre_row(j, k);
-  double* f[3] = {fx, fy, fz};
-  const double* u[3] = {self.x, self.y, self.z};
-  for (std::uint32_t m = lat.mirror_spring_row_begin[r]; m < lat.mirror_spring_row_begin[r + 1];
-       ++m) {
-    const MirrorSpring& spring = lat.mirror_springs[m];
-    const std::size_t i = spring.slot - r * lat.grid.row_stride - 1;
-    f[spring.axis][i] -= spring.stiffness * u[spring.axis][i];
-  }
+  return {stdx::reduce(dissipated), stdx::reduce(absorbed)};
 }
 
-// v^{n+1/2} = a v + b F, u^{n+1} = u + dt v^{n+1/2}; returns sum c dt vbar^2
-// of the material's c and, with kLayer, of the absorbing layer's c. Row r's
-// DOFs with coefficients of their own (held ones, dashpots) are redone after the sweep,
-// from their old velocities kept in `own_v_old`, and their share of the sums
-// corrected.
-template <bool kLayer>
-StepDissipation update_row(std::size_t n, std::size_t r, std::size_t row_stride,
-                           const NodeCoefficients& c, NodeState& s, double dt,
-                           double* __restrict fx, double* __restrict fy, double* __restrict fz,
-                           std::vector<double>& own_v_old) {
-  const std::size_t offset = r * row_stride + 1;
-  const double* __restrict a = c.a.data() + offset;
-  const double* __restrict b = c.b.data() + offset;
-  const double* __restrict cdt = c.damping_dt.data() + offset;
-  const double* __restrict ldt = kLayer ? c.layer_damping_dt.data() + offset : nullptr;
-  double* __restrict vx = s.v[0].data() + offset;
-  double* __restrict vy = s.v[1].data() + offset;
-  double* __restrict vz = s.v[2].data() + offset;
-  const double* __restrict ux = s.u[0].data() + offset;
-  const double* __restrict uy = s.u[1].data() + offset;
-  const double* __restrict uz = s.u[2].data() + offset;
-  double* __restrict nx = s.u_next[0].data() + offset;
-  double* __restrict ny = s.u_next[1].data() + offset;
-  double* __restrict nz = s.u_next[2].data() + offset;
-  double* v[3] = {vx, vy, vz};
-  double* f[3] = {fx, fy, fz};
-  const std::size_t own_begin = c.own_row_begin[r], own_end = c.own_row_begin[r + 1];
-  own_v_old.resize(own_end - own_begin);
-  for (std::size_t e = own_begin; e < own_end; ++e) {
-    own_v_old[e - own_begin] = v[c.own[e].axis][c.own[e].slot - offset];
-  }
-  const unsigned held = c.row_held[r];
-  const bool held_x = held & 1u, held_y = held & 2u, held_z = held & 4u;
-  double dissipated = 0.0, absorbed = 0.0;
-#pragma omp simd reduction(+ : dissipated, absorbed)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double wx = held_x ? 0.0 : a[i] * vx[i] + b[i] * fx[i];
-    const double wy = held_y ? 0.0 : a[i] * vy[i] + b[i] * fy[i];
-    const double wz = held_z ? 0.0 : a[i] * vz[i] + b[i] * fz[i];
-    const double mx = 0.5 * (vx[i] + wx), my = 0.5 * (vy[i] + wy), mz = 0.5 * (vz[i] + wz);
-    const double vbar2 = mx * mx + my * my + mz * mz;
-    dissipated += cdt[i] * vbar2;
-    if constexpr (kLayer) absorbed += ldt[i] * vbar2;
-    vx[i] = wx;
-    vy[i] = wy;
-    vz[i] = wz;
-    nx[i] = ux[i] + dt * wx;
-    ny[i] = uy[i] + dt * wy;
-    nz[i] = uz[i] + dt * wz;
-  }
-  double* next[3] = {nx, ny, nz};
-  const double* u[3] = {ux, uy, uz};
-  for (std::size_t e = own_begin; e < own_end; ++e) {
-    const NodeCoefficients::DofCoefficients& d = c.own[e];
-    const std::size_t i = d.slot - offset;
-    const double v_old = own_v_old[e - own_begin];
-    const double swept = v[d.axis][i];
-    const double w = d.a * v_old + d.b * f[d.axis][i];
-    v[d.axis][i] = w;
-    next[d.axis][i] = u[d.axis][i] + dt * w;
-    const double change = 0.25 * ((v_old + w) * (v_old + w) - (v_old + swept) * (v_old + swept));
-    dissipated += cdt[i] * change;
-    if constexpr (kLayer) absorbed += ldt[i] * change;
-  }
-  return {dissipated, absorbed};
-}
-
-StepDissipation update_any_row(std::size_t n, std::size_t r, std::size_t row_stride,
-                               const NodeCoefficients& c, NodeState& s, double dt, double* fx,
-                               double* fy, double* fz, std::vector<double>& own_v_old) {
-  return c.layer_damping_dt.empty()
-             ? update_row<false>(n, r, row_stride, c, s, dt, fx, fy, fz, own_v_old)
-             : update_row<true>(n, r, row_stride, c, s, dt, fx, fy, fz, own_v_old);
-}
-
-// Runs `per_row(kind, j, k, row_offset, fx, fy, fz)` over every row of both
-// node kinds in parallel, each thread with its own row force buffer.
+// Runs `per_row(kind, j, k, row, fx, fy, fz)` over every row of both node
+// kinds in parallel, each thread with its own row force buffer: corner row
+// (j, k), then centre row (j, k), so that the rows a sweep reads stay in cache.
 template <typename PerRow>
 void for_each_row(const LatticeGrid& g, PerRow&& per_row) {
   const long corner_rows = long(g.corner_rows());
-  const long centre_rows = long(g.centre_rows());
 #pragma omp parallel
   {
     std::vector<double> buffer(3 * g.row_stride);
     double* fx = buffer.data();
     double* fy = fx + g.row_stride;
     double* fz = fy + g.row_stride;
-#pragma omp for schedule(static) nowait
-    for (long r = 0; r < corner_rows; ++r) {
-      per_row(NodeKind::Corner, r % (g.ny + 1), r / (g.ny + 1), r, fx, fy, fz);
-    }
 #pragma omp for schedule(static)
-    for (long r = 0; r < centre_rows; ++r) {
-      per_row(NodeKind::Centre, r % g.ny, r / g.ny, r, fx, fy, fz);
+    for (long r = 0; r < corner_rows; ++r) {
+      const long j = r % (g.ny + 1), k = r / (g.ny + 1);
+      per_row(NodeKind::Corner, j, k, r, fx, fy, fz);
+      if (j < long(g.ny) && k < long(g.nz)) {
+        per_row(NodeKind::Centre, j, k, long(g.centre_row(j, k)), fx, fy, fz);
+      }
     }
   }
 }
 
-template <bool kNL, bool kDmg, bool kVol>
-void gather_row(const Lattice& lat, const RowAccess& rows, const DilatationLoads* loads,
-                NodeKind kind, long j, long k, double* fx, double* fy, double* fz) {
-  if (kind == NodeKind::Corner) {
-    gather_corner_row<kNL, kDmg, kVol>(lat, rows, loads, j, k, fx, fy, fz);
-  } else {
-    gather_centre_row<kNL, kDmg, kVol>(lat, rows, loads, j, k, fx, fy, fz);
-  }
+template <bool kNL, bool kDmg, bool kVol, bool kUpdate, bool kLayer>
+StepDissipation gather_row(const Lattice& lat, const RowAccess& rows, const DilatationLoads* loads,
+                           NodeKind kind, long j, long k, double* fx, double* fy, double* fz,
+                           const RowUpdate& up) {
+  return kind == NodeKind::Corner ? gather_corner_row<kNL, kDmg, kVol, kUpdate, kLayer>(
+                                        lat, rows, loads, j, k, fx, fy, fz, up)
+                                  : gather_centre_row<kNL, kDmg, kVol, kUpdate, kLayer>(
+                                        lat, rows, loads, j, k, fx, fy, fz, up);
 }
 
 // With kVol the bar loads of state.u are computed first, into `loads`.
@@ -296,15 +397,25 @@ StepDissipation integrate_step_impl(const Lattice& lat, const NodeCoefficients& 
   // whatever the thread count.
   std::vector<StepDissipation> corner_sums(g.corner_rows()), centre_sums(g.centre_rows());
   for_each_row(g, [&](NodeKind kind, long j, long k, long r, double* fx, double* fy, double* fz) {
-    gather_row<kNL, kDmg, kVol>(lat, rows, &loads, kind, j, k, fx, fy, fz);
-    thread_local std::vector<double> own_v_old;  // scratch of update_row
-    if (kind == NodeKind::Corner) {
-      corner_sums[r] = update_any_row(g.nx + 1, std::size_t(r), g.row_stride, cc, state.corners, dt,
-                                      fx, fy, fz, own_v_old);
+    const bool corner = kind == NodeKind::Corner;
+    const NodeCoefficients& c = corner ? cc : zc;
+    const RowUpdate up =
+        row_update(std::size_t(r), g.row_stride, c, corner ? state.corners : state.centres, dt);
+    thread_local std::vector<double> v_old;  // of the row's listed DOFs
+    save_listed(std::size_t(r), c, up, v_old);
+    const Row self = shift(corner ? rows.corner(j, k) : rows.centre(j, k), 1);
+    const double* const f[3] = {fx, fy, fz};
+    const double* const u[3] = {self.x, self.y, self.z};
+    StepDissipation sums;
+    if (up.layer_damping_dt) {
+      sums = gather_row<kNL, kDmg, kVol, true, true>(lat, rows, &loads, kind, j, k, fx, fy, fz, up);
+      redo_listed<true>(std::size_t(r), c, up, v_old, f, u, sums);
     } else {
-      centre_sums[r] = update_any_row(g.nx, std::size_t(r), g.row_stride, zc, state.centres, dt, fx,
-                                      fy, fz, own_v_old);
+      sums =
+          gather_row<kNL, kDmg, kVol, true, false>(lat, rows, &loads, kind, j, k, fx, fy, fz, up);
+      redo_listed<false>(std::size_t(r), c, up, v_old, f, u, sums);
     }
+    (corner ? corner_sums : centre_sums)[r] = sums;
   });
   StepDissipation total;
   for (const std::vector<StepDissipation>* sums : {&corner_sums, &centre_sums}) {
@@ -329,7 +440,7 @@ void internal_forces_impl(const Lattice& lat, const State& state, ForceField& cf
   }
   const RowAccess rows(lat, state.corners.u, state.centres.u, state.damage);
   for_each_row(g, [&](NodeKind kind, long j, long k, long r, double* fx, double* fy, double* fz) {
-    gather_row<kNL, kDmg, kVol>(lat, rows, &loads, kind, j, k, fx, fy, fz);
+    gather_row<kNL, kDmg, kVol, false, false>(lat, rows, &loads, kind, j, k, fx, fy, fz, {});
     ForceField& out = kind == NodeKind::Corner ? cf : zf;
     const std::size_t n = kind == NodeKind::Corner ? g.nx + 1 : g.nx;
     const std::size_t offset = std::size_t(r) * g.row_stride + 1;
@@ -339,6 +450,10 @@ void internal_forces_impl(const Lattice& lat, const State& state, ForceField& cf
       out[2][offset + i] = fz[i];
     }
   });
+  // Centre bars across symmetry faces, as springs on the normal DOF.
+  for (const MirrorSpring& m : lat.mirror_springs) {
+    zf[m.axis][m.slot] -= m.stiffness * state.centres.u[m.axis][m.slot];
+  }
 }
 
 // Sum over the bars of one family in one row of k e(u) e(w) / 2 (w = u, or

@@ -9,7 +9,8 @@ import sys
 import h5py
 import numpy as np
 
-VARYING = {("/", "created"), ("/run", "wall_seconds"), ("/run", "bar_updates_per_second")}
+VARYING = {("/", "created"), ("/run", "wall_seconds"), ("/run", "kernel_seconds"),
+           ("/run", "bar_updates_per_second")}
 # The dimension scales' bookkeeping: object references (file addresses); the
 # scales themselves are compared by name below.
 SCALE_ATTRIBUTES = {"DIMENSION_LIST", "REFERENCE_LIST"}

@@ -102,7 +102,7 @@ constexpr const char* kScenario = R"pb(
 )pb";
 
 // The attributes that may differ between an uninterrupted and a resumed run.
-const std::set<std::string> kRunDependent = {"@created", "/run@wall_seconds",
+const std::set<std::string> kRunDependent = {"@created", "/run@wall_seconds", "/run@kernel_seconds",
                                              "/run@bar_updates_per_second"};
 
 Model model_of(const std::string& text) {

@@ -145,9 +145,10 @@ TEST(DamageRun, OneAndTwoThreadsGiveTheSameFileAndTheBalanceCloses) {
   const RunOutcome one = run_with(model, 1, dir / "one.h5");
   const RunOutcome two = run_with(model, 2, dir / "two.h5");
   // Wall time, thread count, rate and creation date differ by nature.
-  const std::vector<std::string> diff = testing::hdf5_differences(
-      dir / "one.h5", dir / "two.h5",
-      {"@created", "/run@wall_seconds", "/run@threads", "/run@bar_updates_per_second"});
+  const std::vector<std::string> diff =
+      testing::hdf5_differences(dir / "one.h5", dir / "two.h5",
+                                {"@created", "/run@wall_seconds", "/run@kernel_seconds",
+                                 "/run@threads", "/run@bar_updates_per_second"});
   EXPECT_TRUE(diff.empty()) << diff.size() << " differ, first " << (diff.empty() ? "" : diff[0]);
 
   const DamageRecord& d = one.records.damage;

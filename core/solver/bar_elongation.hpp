@@ -8,8 +8,9 @@
 namespace ldem {
 
 /// e = numerator / denominator for a bar with undeformed vector X = (x0, x1, x2),
-/// |X| = l0, and end displacement difference du. Nonlinear: (2 X.du + du.du) /
-/// (l + L0), which keeps the digits of small strains; linearised: X.du / L0.
+/// |X| = l0, and end displacement difference du. Nonlinear: (l^2 - L0^2) /
+/// (l + L0) with l^2 - L0^2 = 2 X.du + du.du = du.(X + d), d = X + du (the
+/// kernel's form), which keeps the digits of small strains; linearised: X.du / L0.
 struct ElongationParts {
   double numerator, denominator;
 };
@@ -20,7 +21,7 @@ inline ElongationParts elongation_parts(double x0, double x1, double x2, double 
   if constexpr (kNonlinear) {
     const double dx = x0 + dux, dy = x1 + duy, dz = x2 + duz;
     const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
-    return {2.0 * (x0 * dux + x1 * duy + x2 * duz) + (dux * dux + duy * duy + duz * duz), l + l0};
+    return {dux * (x0 + dx) + duy * (x1 + dy) + duz * (x2 + dz), l + l0};
   } else {
     return {x0 * dux + x1 * duy + x2 * duz, l0};
   }

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -126,6 +127,110 @@ TEST(InternalForces, MatchTheBarByBarReference) {
       EXPECT_GT(a.largest_force, 1e4);
     }
   }
+}
+
+// Strains of 1e-9 (a far-field wave): the kernel's stretch (l^2 - L0^2 =
+// du.(X + d), divided by (l + L0) l) keeps the digits that l - L0 loses. The
+// reference is the same bars in long double (64-bit mantissa), each force
+// k (2 X.du + du.du) / ((l + L0) l) d: exact to ~1e-19 of it. The kernel
+// agrees to 1e-14 of a node's scale (double round-off: ~2e-16 a bar, at most
+// 14 bars adding up, 3e-15),
+// where the plain double k (l - L0) / l d is off by ~1e-16 / 1e-9 = 1e-7.
+TEST(InternalForces, TinyStrainsKeepTheirDigits) {
+  Model m = testing::box_model(4, 3, 3);  // free faces: no mirror springs
+  const Lattice lattice = assemble(m);
+  const LatticeGrid& g = lattice.grid;
+  State state;
+  state.corners.resize(g.corner_slots());
+  state.centres.resize(g.centre_slots());
+  std::mt19937_64 rng(1217);
+  std::uniform_real_distribution<double> u(-1e-9 * lattice.cell_size, 1e-9 * lattice.cell_size);
+  for (NodeKind kind : {NodeKind::Corner, NodeKind::Centre}) {
+    const std::uint32_t extra = kind == NodeKind::Corner ? 1 : 0;
+    for (std::uint32_t k = 0; k < g.nz + extra; ++k)
+      for (std::uint32_t j = 0; j < g.ny + extra; ++j)
+        for (std::uint32_t i = 0; i < g.nx + extra; ++i)
+          for (int a = 0; a < 3; ++a) state.nodes(kind).u[a][g.slot({kind, i, j, k})] = u(rng);
+  }
+  ForceField corners, centres;
+  internal_forces(lattice, state, Geometry::Nonlinear, corners, centres);
+  // The reference, and the plain double formula for contrast.
+  std::array<std::vector<std::array<long double, 3>>, 2> exact;
+  std::array<std::vector<std::array<double, 3>>, 2> plain;
+  std::array<std::vector<double>, 2> scale;
+  for (int kind = 0; kind < 2; ++kind) {
+    const std::size_t slots = kind == 0 ? g.corner_slots() : g.centre_slots();
+    exact[kind].assign(slots, {0, 0, 0});
+    plain[kind].assign(slots, {0, 0, 0});
+    scale[kind].assign(slots, 0);
+  }
+  const long double h = 0.5L * lattice.cell_size;
+  for (int family = 0; family < kBarFamilyCount; ++family) {
+    const bool edge = family <= kEdgeZ, diagonal = family >= kDiagonal0;
+    const NodeKind from = edge ? NodeKind::Corner : NodeKind::Centre;
+    const NodeKind to = edge || diagonal ? NodeKind::Corner : NodeKind::Centre;
+    std::array<int, 3> o{0, 0, 0};  // end node offset
+    std::array<long double, 3> x{0, 0, 0};
+    if (diagonal) {
+      const int d = family - kDiagonal0;
+      o = {d & 1, (d >> 1) & 1, (d >> 2) & 1};
+      for (int c = 0; c < 3; ++c) x[c] = (2 * o[c] - 1) * h;
+    } else {
+      o[family % 3] = 1;
+      x[family % 3] = 2 * h;
+    }
+    const long double l0 = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    const std::uint32_t extra = from == NodeKind::Corner ? 1 : 0,
+                        end_extra = to == NodeKind::Corner;
+    for (std::uint32_t k = 0; k < g.nz + extra; ++k)
+      for (std::uint32_t j = 0; j < g.ny + extra; ++j)
+        for (std::uint32_t i = 0; i < g.nx + extra; ++i) {
+          const NodeRef b{to, i + o[0], j + o[1], k + o[2]};
+          if (b.i >= g.nx + end_extra || b.j >= g.ny + end_extra || b.k >= g.nz + end_extra)
+            continue;
+          const std::size_t sa = g.slot({from, i, j, k}), sb = g.slot(b);
+          const long double kb = lattice.bar_stiffness(family, sa);
+          if (kb == 0) continue;
+          std::array<long double, 3> du{}, d{};
+          std::array<double, 3> dd{};
+          for (int c = 0; c < 3; ++c) {
+            du[c] = (long double)state.nodes(to).u[c][sb] - state.nodes(from).u[c][sa];
+            d[c] = x[c] + du[c];
+            dd[c] = double(x[c]) + (state.nodes(to).u[c][sb] - state.nodes(from).u[c][sa]);
+          }
+          const long double l = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+          const long double stretch = 2 * (x[0] * du[0] + x[1] * du[1] + x[2] * du[2]) +
+                                      du[0] * du[0] + du[1] * du[1] + du[2] * du[2];
+          const long double s = kb * stretch / ((l + l0) * l);
+          const double pl = std::sqrt(dd[0] * dd[0] + dd[1] * dd[1] + dd[2] * dd[2]);
+          const double ps = double(kb) * (pl - double(l0)) / pl;
+          for (int c = 0; c < 3; ++c) {
+            exact[int(from)][sa][c] += s * d[c];
+            exact[int(to)][sb][c] -= s * d[c];
+            plain[int(from)][sa][c] += ps * dd[c];
+            plain[int(to)][sb][c] -= ps * dd[c];
+          }
+          scale[int(from)][sa] += double(std::abs(s) * l);
+          scale[int(to)][sb] += double(std::abs(s) * l);
+        }
+  }
+  double worst_kernel = 0, worst_plain = 0;
+  for (int kind = 0; kind < 2; ++kind) {
+    const ForceField& kernel = kind == 0 ? corners : centres;
+    for (std::size_t s = 0; s < scale[kind].size(); ++s) {
+      if (scale[kind][s] == 0) continue;
+      for (int c = 0; c < 3; ++c) {
+        const long double e = exact[kind][s][c];
+        worst_kernel = std::max(worst_kernel, double(std::abs(kernel[c][s] - e)) / scale[kind][s]);
+        worst_plain =
+            std::max(worst_plain, double(std::abs(plain[kind][s][c] - e)) / scale[kind][s]);
+      }
+    }
+  }
+  std::printf("strain 1e-9: kernel %.2e, plain k (l - L0) %.2e of a node's scale\n", worst_kernel,
+              worst_plain);
+  EXPECT_LT(worst_kernel, 1e-14);
+  EXPECT_GT(worst_plain, 1e-10);  // the comparison tells a formula that loses digits
 }
 
 TEST(InternalForces, TheReferenceSeesAWrongStiffness) {

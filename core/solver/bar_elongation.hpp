@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// The elongation and strain of one bar, shared by the force kernel's energy
-// sum and the damage update so that both see the strain the forces see.
+// The elongation and strain of one bar, for the energy sums, in the form the
+// force kernel and the damage update (lattice_kernel.cpp, damage_update.cpp,
+// lane by lane) compute it, so that all see the strain the forces see.
 #pragma once
 
 #include <cmath>
@@ -33,14 +34,6 @@ inline double elongation(double x0, double x1, double x2, double l0, double dux,
                          double duz) {
   const ElongationParts e = elongation_parts<kNonlinear>(x0, x1, x2, l0, dux, duy, duz);
   return e.numerator / e.denominator;
-}
-
-/// The strain e / L0, with one division.
-template <bool kNonlinear>
-inline double bar_strain(double x0, double x1, double x2, double l0, double dux, double duy,
-                         double duz) {
-  const ElongationParts e = elongation_parts<kNonlinear>(x0, x1, x2, l0, dux, duy, duz);
-  return e.numerator / (e.denominator * l0);
 }
 
 }  // namespace ldem

@@ -11,6 +11,7 @@
 #include "solver/bar_elongation.hpp"
 #include "solver/bar_law.hpp"
 #include "solver/family_rows.hpp"
+#include "solver/simd_lanes.hpp"
 
 namespace ldem {
 namespace {
@@ -20,62 +21,109 @@ double bar_length(const Lattice& lattice, int family) {
   return std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
 }
 
-// One row of a family: new kappa and tension ratio per bar, the bars that
-// broke appended to `found`; returns the energy dissipated (J). `before_row`
-// is scratch for the row's old kappa.
+using simd::Lanes;
+using simd::load;
+using simd::Mask;
+using simd::select;
+using simd::store;
+
+// The numerator of the bar strain of lanes i.. (bar_elongation.hpp): e / L0 =
+// numerator / (denominator L0). Nonlinear: l^2 - L0^2 = du.(X + d), d = X + du;
+// linear: X.du.
 template <bool kNL>
-double update_row(const Lattice& lat, int family, long r, State& state, float* before_row,
+[[gnu::always_inline]] inline Lanes strain_numerator(const Vec3& x, const Lanes& dux,
+                                                     const Lanes& duy, const Lanes& duz) {
+  if constexpr (kNL) {
+    return dux * (x.x + (x.x + dux)) + duy * (x.y + (x.y + duy)) + duz * (x.z + (x.z + duz));
+  } else {
+    return x.x * dux + x.y * duy + x.z * duz;
+  }
+}
+
+// Most bars, most steps, stay below the largest strain they reached: for them
+// nothing changes. That is told without a division or square root: e / L0 >
+// kappa iff l^2 - L0^2 > L0^2 kappa (2 + kappa), as l > L0 (1 + kappa)
+// (linearised: X.du > L0^2 kappa). The test keeps a relative margin of 1e-9:
+// the computed l^2 - L0^2 and l differ from exact by ~1e-16 L0^2, which moves
+// the boundary by ~1e-16 of the threshold, so no bar whose computed strain
+// exceeds kappa is skipped (at kappa = 0 the test is exact: strain > 0 iff
+// l^2 - L0^2 > 0). A vector of bars with none that may exceed it is left as
+// it is; the others take the exact update, so the state is the same bits as
+// without the test.
+template <bool kNL>
+double update_row(const Lattice& lat, int family, long r, State& state,
                   std::vector<BarBreak>& found) {
   const LatticeGrid& g = lat.grid;
   const NodeState& from = family_starts_at_corner(family) ? state.corners : state.centres;
   const NodeState& to = family_ends_at_corner(family) ? state.corners : state.centres;
   const Vec3 x = lat.bar_vector(family);
-  const double l0 = bar_length(lat, family);
+  const double l0 = bar_length(lat, family), l0_sq = l0 * l0;
   const FamilyRow row = family_row(g, family, r);
   const std::size_t s0 = row.start, e0 = row.end, n = row.count;
-  // Restrict: the loop writes only kappa, ratio and before_row, which alias
-  // nothing it reads, so it vectorises without runtime alias checks.
-  // Per bar one square root and two divisions (the strain; the secant ratio
-  // with the dissipation slope): those bound the loop.
-  const float* __restrict k_bar = lat.stiffness[family].data() + s0;
-  const float* __restrict peak = lat.peak_strain[family].data() + s0;
-  const float* __restrict rupture = lat.rupture_strain[family].data() + s0;
-  float* __restrict kappa = state.damage.max_strain[family].data() + s0;
-  float* __restrict ratio = state.damage.tension_ratio[family].data() + s0;
-  float* __restrict old_kappa = before_row;
-  const double* __restrict ax = from.u[0].data() + s0;
-  const double* __restrict ay = from.u[1].data() + s0;
-  const double* __restrict az = from.u[2].data() + s0;
-  const double* __restrict bx = to.u[0].data() + e0;
-  const double* __restrict by = to.u[1].data() + e0;
-  const double* __restrict bz = to.u[2].data() + e0;
-  double sum = 0.0;
-  int broke = 0;
-#pragma omp simd reduction(+ : sum) reduction(| : broke)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double strain =
-        bar_strain<kNL>(x.x, x.y, x.z, l0, bx[i] - ax[i], by[i] - ay[i], bz[i] - az[i]);
-    const double before = kappa[i];
-    const float reached = static_cast<float>(std::max(before, strain));
-    const double after = reached;
-    const double ep = peak[i], er = rupture[i];
-    kappa[i] = reached;
-    const SofteningTerms t = softening_terms(after, ep, er);
-    ratio[i] = static_cast<float>(t.secant_ratio);
-    sum += double(k_bar[i]) *
-           (dissipated_ratio(after, ep, er, t.slope) - dissipated_ratio(before, ep, er, t.slope));
-    old_kappa[i] = static_cast<float>(before);
-    broke |= (before < er) & (after >= er);
-  }
-  // The bars that broke in this step, found again only in the rare row that has one.
-  for (std::size_t i = 0; broke && i < n; ++i) {
-    if (old_kappa[i] < rupture[i] && kappa[i] >= rupture[i]) {
-      found.push_back(
-          {static_cast<std::uint8_t>(family), static_cast<std::uint32_t>(s0 + i), state.step});
+  const float* k_bar = lat.stiffness[family].data() + s0;
+  const float* peak = lat.peak_strain[family].data() + s0;
+  const float* rupture = lat.rupture_strain[family].data() + s0;
+  float* kappa = state.damage.max_strain[family].data() + s0;
+  float* ratio = state.damage.tension_ratio[family].data() + s0;
+  const double* ax = from.u[0].data() + s0;
+  const double* ay = from.u[1].data() + s0;
+  const double* az = from.u[2].data() + s0;
+  const double* bx = to.u[0].data() + e0;
+  const double* by = to.u[1].data() + e0;
+  const double* bz = to.u[2].data() + e0;
+  const Lanes lane([](auto j) { return double(j); });
+  Lanes sum(0.0);
+  for (std::size_t i = 0; i < n; i += simd::kLanes) {
+    // The lanes of the row's bars: those beyond (ghost slots) stay as they are.
+    const Mask valid = lane < double(n - i);
+    const Lanes before = load(kappa + i);
+    const Lanes dux = load(bx + i) - load(ax + i), duy = load(by + i) - load(ay + i),
+                duz = load(bz + i) - load(az + i);
+    const Lanes numerator = strain_numerator<kNL>(x, dux, duy, duz);
+    const Lanes reach = kNL ? before * (2.0 + before) : before;
+    const Mask may_grow = valid & (numerator > l0_sq * reach * (1.0 - 1e-9));
+    if (simd::stdx::none_of(may_grow)) continue;
+    Lanes strain = numerator / (l0 * l0);
+    if constexpr (kNL) {
+      const Lanes dx = x.x + dux, dy = x.y + duy, dz = x.z + duz;
+      strain = numerator / ((simd::stdx::sqrt(dx * dx + dy * dy + dz * dz) + l0) * l0);
+    }
+    // kappa in float, the precision it is stored in.
+    Lanes after = select(before < strain, strain, before);
+    after =
+        simd::stdx::static_simd_cast<Lanes>(simd::stdx::static_simd_cast<simd::FloatLanes>(after));
+    const Lanes ep = load(peak + i);
+    // Still elastic (kappa <= eps_p, ratio 1, nothing dissipated): only kappa moves.
+    if (simd::stdx::none_of(valid & (after > ep))) {
+      store(select(valid, after, before), kappa + i);
+      continue;
+    }
+    const Lanes k = load(k_bar + i), er = load(rupture + i);
+    // softening_terms() and dissipated_ratio() of bar_law.hpp, lane by lane.
+    const Lanes inverse = 1.0 / (after * (er - ep));
+    const Mask elastic = after <= ep, broken = after >= er;
+    const Lanes secant =
+        select(elastic, Lanes(1.0), select(broken, Lanes(0.0), ep * (er - after) * inverse));
+    const Lanes slope = 0.5 * ep * er * after * inverse;
+    auto dissipated = [&](const Lanes& kappa_value) {
+      const Mask el = kappa_value <= ep, br = kappa_value >= er;
+      return select(br, 0.5 * ep * er, select(el, Lanes(0.0), slope * (kappa_value - ep)));
+    };
+    sum += k * (dissipated(after) - dissipated(before));  // zero in ghost lanes (k = 0)
+    store(select(valid, after, before), kappa + i);
+    store(select(valid, secant, load(ratio + i)), ratio + i);
+    const Mask broke = valid & (before < er) & broken;
+    if (simd::stdx::any_of(broke)) {
+      for (std::size_t lane = 0; lane < simd::kLanes; ++lane) {
+        if (broke[lane]) {
+          found.push_back({static_cast<std::uint8_t>(family),
+                           static_cast<std::uint32_t>(s0 + i + lane), state.step});
+        }
+      }
     }
   }
   // D = k L0^2 dissipated_ratio(kappa), k = reference * ratio.
-  return sum * lat.reference_stiffness[family] * l0 * l0;
+  return simd::stdx::reduce(sum) * lat.reference_stiffness[family] * l0 * l0;
 }
 
 }  // namespace
@@ -104,7 +152,6 @@ double update_damage(const Lattice& lattice, State& state, Geometry geometry) {
   const bool nonlinear = geometry == Geometry::Nonlinear;
 #pragma omp parallel
   {
-    std::vector<float> before(g.row_stride);
     const int t = omp_get_thread_num();
     // Row by row of start nodes, every family that starts there (three at a
     // corner row, eleven at a centre row): the displacement rows a start row
@@ -112,8 +159,8 @@ double update_damage(const Lattice& lattice, State& state, Geometry geometry) {
     auto families_from_row = [&](int first, int last, long r) {
       for (int f = first; f <= last; ++f) {
         std::vector<BarBreak>& mine = found[std::size_t(f) * threads + t];
-        sums[f][r] = nonlinear ? update_row<true>(lattice, f, r, state, before.data(), mine)
-                               : update_row<false>(lattice, f, r, state, before.data(), mine);
+        sums[f][r] = nonlinear ? update_row<true>(lattice, f, r, state, mine)
+                               : update_row<false>(lattice, f, r, state, mine);
       }
     };
     const long corner_rows = family_row_count(g, kEdgeX),

@@ -13,35 +13,25 @@
 #include "solver/dilatation.hpp"
 #include "solver/family_rows.hpp"
 #include "solver/lattice_rows.hpp"
+#include "solver/simd_lanes.hpp"
 
 #include <array>
 #include <cmath>
-#include <experimental/simd>
 #include <initializer_list>
+#include <memory>
 #include <vector>
 
 namespace ldem {
 namespace {
 
-// The sweeps run over whole vectors of doubles, written out with
-// std::experimental::simd: the float stiffness is loaded and widened, so
-// that every double value fills one register (GCC's auto-vectoriser sizes
-// such mixed loops for a register of floats: every double then takes two and
-// the intermediates spill, 113 spills an iteration on AVX-512). Rows are
-// padded to whole vectors (LatticeGrid::row_stride); the lanes beyond the
+// The sweeps run over whole vectors (simd_lanes.hpp): the lanes beyond the
 // row's nodes see ghost slots (zero stiffness, mass and displacement) and
 // write zeros to the ghosts.
-namespace stdx = std::experimental;
-using Lanes = stdx::native_simd<double>;
-using FloatLanes = stdx::rebind_simd_t<float, Lanes>;
-constexpr std::size_t kLanes = Lanes::size();
-static_assert(kLanes <= 8, "LatticeGrid::row_stride pads rows for up to 8 lanes");
-
-inline Lanes load(const double* p) { return Lanes(p, stdx::element_aligned); }
-inline Lanes load(const float* p) {
-  return stdx::static_simd_cast<Lanes>(FloatLanes(p, stdx::element_aligned));
-}
-inline void store(const Lanes& v, double* p) { v.copy_to(p, stdx::element_aligned); }
+using simd::kLanes;
+using simd::Lanes;
+using simd::load;
+using simd::store;
+namespace stdx = simd::stdx;
 
 // The bar vector's component S h (S = -2 .. 2, h = L/2); zero is folded at
 // compile time, and so is adding it (0.0 + a is not a for a = -0.0, so the
@@ -211,8 +201,8 @@ struct NodeUpdate {
   }
 };
 
-// The listed DOFs of row r (held ones, dashpots, mirror springs: their own
-// a, b and spring) redone after the sweep from their old velocities, saved
+// The listed DOFs of row r (held ones and dashpots: their own a, b) redone
+// after the sweep from their old velocities, saved
 // in `v_old` before it, and their share of the sums corrected. `f` holds the
 // sweep's internal forces of the row, u the row's displacements.
 template <bool kLayer>
@@ -225,7 +215,7 @@ void redo_listed(std::size_t r, const NodeCoefficients& c, const RowUpdate& up,
     const std::size_t i = d.slot - offset;
     const double before = v_old[e - begin];
     const double swept = up.v[d.axis][i];
-    const double w = d.a * before + d.b * (f[d.axis][i] - d.spring * u[d.axis][i]);
+    const double w = d.a * before + d.b * f[d.axis][i];
     up.v[d.axis][i] = w;
     up.u_next[d.axis][i] = u[d.axis][i] + up.dt * w;
     const double change =
@@ -298,13 +288,14 @@ StepDissipation gather_corner_row(const Lattice& lat, const RowAccess& rows,
   return {stdx::reduce(dissipated), stdx::reduce(absorbed)};
 }
 
-// Forces on the nx centre nodes of row (j, k), into f[0..nx-1]; the mirror
-// springs are not in them (the caller adds them).
+// Forces on the nx centre nodes of row (j, k), into f[0..nx-1], starting
+// from `initial` (the row's mirror spring forces, at its node 0).
 template <bool kNL, bool kDmg, bool kVol, bool kUpdate, bool kLayer>
 StepDissipation gather_centre_row(const Lattice& lat, const RowAccess& rows,
                                   const DilatationLoads* loads, long j, long k,
                                   double* __restrict fx, double* __restrict fy,
-                                  double* __restrict fz, const RowUpdate& up) {
+                                  double* __restrict fz, const RowUpdate& up,
+                                  const double* const* initial) {
   const std::size_t n = lat.grid.nx;
   const double h = 0.5 * lat.cell_size, l = lat.cell_size, ld = std::sqrt(3.0) * h;
   const auto& ref = lat.reference_stiffness;
@@ -327,7 +318,7 @@ StepDissipation gather_centre_row(const Lattice& lat, const RowAccess& rows,
   for (std::size_t i = 0; i < n; i += kLanes) {
     const Lanes ax = load(self.x + i), ay = load(self.y + i), az = load(self.z + i);
     const Lanes qi = kVol ? load(q + i) : Lanes(0.0);
-    Lanes gx(0.0), gy(0.0), gz(0.0);
+    Lanes gx = load(initial[0] + i), gy = load(initial[1] + i), gz = load(initial[2] + i);
     add_end<kNL, kDmg, -1, -1, -1, kVol>(d[0], i, h, ld, ax, ay, az, gx, gy, gz, qi);
     add_end<kNL, kDmg, 1, -1, -1, kVol>(d[1], i, h, ld, ax, ay, az, gx, gy, gz, qi);
     add_end<kNL, kDmg, -1, 1, -1, kVol>(d[2], i, h, ld, ax, ay, az, gx, gy, gz, qi);
@@ -373,15 +364,51 @@ void for_each_row(const LatticeGrid& g, PerRow&& per_row) {
   }
 }
 
+// `initial`: for a centre row, its forces before the bars' (mirror springs).
 template <bool kNL, bool kDmg, bool kVol, bool kUpdate, bool kLayer>
 StepDissipation gather_row(const Lattice& lat, const RowAccess& rows, const DilatationLoads* loads,
                            NodeKind kind, long j, long k, double* fx, double* fy, double* fz,
-                           const RowUpdate& up) {
+                           const RowUpdate& up, const double* const* initial) {
   return kind == NodeKind::Corner ? gather_corner_row<kNL, kDmg, kVol, kUpdate, kLayer>(
                                         lat, rows, loads, j, k, fx, fy, fz, up)
                                   : gather_centre_row<kNL, kDmg, kVol, kUpdate, kLayer>(
-                                        lat, rows, loads, j, k, fx, fy, fz, up);
+                                        lat, rows, loads, j, k, fx, fy, fz, up, initial);
 }
+
+// A thread's forces of one centre row before the bars': the mirror springs'
+// -k u on their DOFs, zero elsewhere (and again after the row).
+class SpringForces {
+ public:
+  explicit SpringForces(std::size_t row_stride) : f_(3 * row_stride, 0.0), stride_(row_stride) {}
+  std::size_t row_stride() const { return stride_; }
+  // Sets row r's spring forces from its displacements u (at slot 0 of the row).
+  void set(const Lattice& lat, std::size_t r, const double* const (&u)[3]) {
+    for (std::uint32_t m = lat.mirror_spring_row_begin[r]; m < lat.mirror_spring_row_begin[r + 1];
+         ++m) {
+      const MirrorSpring& spring = lat.mirror_springs[m];
+      const std::size_t i = spring.slot - r * stride_ - 1;
+      f_[spring.axis * stride_ + i] -= spring.stiffness * u[spring.axis][i];
+    }
+  }
+  void clear(const Lattice& lat, std::size_t r) {
+    for (std::uint32_t m = lat.mirror_spring_row_begin[r]; m < lat.mirror_spring_row_begin[r + 1];
+         ++m) {
+      const MirrorSpring& spring = lat.mirror_springs[m];
+      f_[spring.axis * stride_ + spring.slot - r * stride_ - 1] = 0.0;
+    }
+  }
+  const double* const* rows() {
+    rows_[0] = f_.data();
+    rows_[1] = f_.data() + stride_;
+    rows_[2] = f_.data() + 2 * stride_;
+    return rows_;
+  }
+
+ private:
+  std::vector<double> f_;
+  std::size_t stride_;
+  const double* rows_[3] = {};
+};
 
 // With kVol the bar loads of state.u are computed first, into `loads`.
 template <bool kNL, bool kDmg, bool kVol>
@@ -406,15 +433,22 @@ StepDissipation integrate_step_impl(const Lattice& lat, const NodeCoefficients& 
     const Row self = shift(corner ? rows.corner(j, k) : rows.centre(j, k), 1);
     const double* const f[3] = {fx, fy, fz};
     const double* const u[3] = {self.x, self.y, self.z};
+    thread_local std::unique_ptr<SpringForces> springs;
+    if (!springs || springs->row_stride() != g.row_stride) {
+      springs = std::make_unique<SpringForces>(g.row_stride);
+    }
+    if (!corner) springs->set(lat, std::size_t(r), u);
     StepDissipation sums;
     if (up.layer_damping_dt) {
-      sums = gather_row<kNL, kDmg, kVol, true, true>(lat, rows, &loads, kind, j, k, fx, fy, fz, up);
+      sums = gather_row<kNL, kDmg, kVol, true, true>(lat, rows, &loads, kind, j, k, fx, fy, fz, up,
+                                                     springs->rows());
       redo_listed<true>(std::size_t(r), c, up, v_old, f, u, sums);
     } else {
-      sums =
-          gather_row<kNL, kDmg, kVol, true, false>(lat, rows, &loads, kind, j, k, fx, fy, fz, up);
+      sums = gather_row<kNL, kDmg, kVol, true, false>(lat, rows, &loads, kind, j, k, fx, fy, fz, up,
+                                                      springs->rows());
       redo_listed<false>(std::size_t(r), c, up, v_old, f, u, sums);
     }
+    if (!corner) springs->clear(lat, std::size_t(r));
     (corner ? corner_sums : centre_sums)[r] = sums;
   });
   StepDissipation total;
@@ -439,8 +473,11 @@ void internal_forces_impl(const Lattice& lat, const State& state, ForceField& cf
     dilatation_loads(lat, state, kNL ? Geometry::Nonlinear : Geometry::Linearised, loads);
   }
   const RowAccess rows(lat, state.corners.u, state.centres.u, state.damage);
+  const std::vector<double> zeros(g.row_stride, 0.0);  // the springs come after
+  const double* const zero_rows[3] = {zeros.data(), zeros.data(), zeros.data()};
   for_each_row(g, [&](NodeKind kind, long j, long k, long r, double* fx, double* fy, double* fz) {
-    gather_row<kNL, kDmg, kVol, false, false>(lat, rows, &loads, kind, j, k, fx, fy, fz, {});
+    gather_row<kNL, kDmg, kVol, false, false>(lat, rows, &loads, kind, j, k, fx, fy, fz, {},
+                                              zero_rows);
     ForceField& out = kind == NodeKind::Corner ? cf : zf;
     const std::size_t n = kind == NodeKind::Corner ? g.nx + 1 : g.nx;
     const std::size_t offset = std::size_t(r) * g.row_stride + 1;

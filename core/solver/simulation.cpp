@@ -27,8 +27,7 @@ namespace ldem {
 namespace {
 
 void set_up_coefficients(const NodeTable& table, const LatticeGrid& grid,
-                         const std::vector<Dashpot>& dashpots,
-                         const std::vector<MirrorSpring>& springs, double dt, NodeCoefficients& c) {
+                         const std::vector<Dashpot>& dashpots, double dt, NodeCoefficients& c) {
   const std::size_t slots = table.mass.size(), stride = grid.row_stride, rows = slots / stride;
   const bool layer = !table.layer_damping.empty();
   auto damping = [&](std::size_t s) {
@@ -77,29 +76,9 @@ void set_up_coefficients(const NodeTable& table, const LatticeGrid& grid,
     const auto [a, b] = coefficients(d.slot, d.coefficient);
     c.own.push_back({d.slot, d.axis, a, b});
   }
-  auto by_dof = [](const auto& x, const auto& y) {
+  std::sort(c.own.begin(), c.own.end(), [](const auto& x, const auto& y) {
     return x.slot != y.slot ? x.slot < y.slot : x.axis < y.axis;
-  };
-  std::sort(c.own.begin(), c.own.end(), by_dof);
-  // A mirror spring's force joins its DOF's update where the DOF moves.
-  const std::size_t listed = c.own.size();
-  for (const MirrorSpring& m : springs) {
-    if (c.row_held[m.slot / stride] & (1u << m.axis)) continue;
-    const NodeCoefficients::DofCoefficients key{m.slot, m.axis};
-    const auto it = std::lower_bound(c.own.begin(), c.own.begin() + long(listed), key, by_dof);
-    if (it != c.own.begin() + long(listed) && it->slot == m.slot && it->axis == m.axis) {
-      it->spring += m.stiffness;
-    } else {
-      c.own.push_back({m.slot, m.axis, c.a[m.slot], c.b[m.slot], m.stiffness});
-    }
-  }
-  std::sort(c.own.begin(), c.own.end(), by_dof);
-  for (std::size_t e = 1; e < c.own.size(); ++e) {  // two springs on one DOF (a face each side)
-    if (c.own[e].slot == c.own[e - 1].slot && c.own[e].axis == c.own[e - 1].axis) {
-      c.own[e - 1].spring += c.own[e].spring;
-      c.own.erase(c.own.begin() + long(e--));
-    }
-  }
+  });
   c.own_row_begin.assign(rows + 1, 0);
   for (const auto& d : c.own) ++c.own_row_begin[d.slot / stride + 1];
   for (std::size_t r = 0; r < rows; ++r) c.own_row_begin[r + 1] += c.own_row_begin[r];
@@ -123,10 +102,9 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const Model& model, Prepa
   std::unique_ptr<Simulation> sim(
       new Simulation(model, std::move(prepared.lattice), prepared.time_step));
   const LatticeGrid& g = sim->lattice_.grid;
-  set_up_coefficients(sim->lattice_.corners, g, sim->lattice_.dashpots, {}, sim->time_step_.dt,
+  set_up_coefficients(sim->lattice_.corners, g, sim->lattice_.dashpots, sim->time_step_.dt,
                       sim->corner_coefficients_);
-  set_up_coefficients(sim->lattice_.centres, g, {}, sim->lattice_.mirror_springs,
-                      sim->time_step_.dt, sim->centre_coefficients_);
+  set_up_coefficients(sim->lattice_.centres, g, {}, sim->time_step_.dt, sim->centre_coefficients_);
   // The coefficients hold all the time loop needs of the damping and the
   // held DOFs; freeing those tables before the state is allocated takes 19
   // bytes a node off the peak.

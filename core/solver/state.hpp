@@ -65,9 +65,8 @@ struct State {
 /// One (a, b) per node serves its three DOFs; held DOFs have a = b = 0. Where
 /// a whole row is held in one axis (a symmetry or fixed face across the rows)
 /// `row_held` says so; every other DOF that differs from its node is listed
-/// with its own a, b by row: held ones on a face across the row, DOFs with a
-/// face dashpot, and centre DOFs with a mirror spring (their node's a, b: the
-/// sweep redoes them with the spring's force). That is 16 bytes a node where per-DOF arrays took
+/// with its own a, b by row: held ones on a face across the row, and DOFs
+/// with a face dashpot. That is 16 bytes a node where per-DOF arrays took
 /// 48, and the sweep stays branch-free. For the ledger, per node:
 /// `damping_dt` is the material's c dt, `layer_damping_dt` the absorbing
 /// layer's (empty when the lattice has no layer).
@@ -76,7 +75,6 @@ struct NodeCoefficients {
     std::uint32_t slot = 0;
     std::uint8_t axis = 0;
     double a = 0, b = 0;
-    double spring = 0;  // N/m: the mirror spring on the DOF (its force -spring u), if any
   };
   std::size_t row_stride = 0;
   AlignedVector<double> a, b;

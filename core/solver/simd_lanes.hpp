@@ -9,7 +9,12 @@
 #pragma once
 
 #include <cstddef>
+// GCC 12's AVX-512 intrinsics warn about their own _mm512_undefined_pd()
+// (-Wmaybe-uninitialized, GCC bug 105593) wherever they are inlined.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <experimental/simd>
+#pragma GCC diagnostic pop
 
 namespace ldem::simd {
 

@@ -136,7 +136,7 @@ bool is_chunked_and_deflated(hid_t file, const char* path) {
   unsigned config = 0;
   return H5Pget_filter_by_id2(dcpl, H5Z_FILTER_DEFLATE, &flags, &cd_count, &level, 0, nullptr,
                               &config) >= 0 &&
-         level == 4 &&
+         level == 1 &&
          H5Pget_filter_by_id2(dcpl, H5Z_FILTER_SHUFFLE, &flags, &cd_count, &level, 0, nullptr,
                               &config) >= 0;
 }

@@ -105,9 +105,15 @@ inline v1::Scenario small_scenario(double end_time = 0.05) {
   return s;
 }
 
-/// A scenario that runs for some seconds in this build (thousands of steps).
+/// A scenario that runs for some seconds in this build: tens of thousands of
+/// steps (about 16 simulated seconds a second of a worker on this machine
+/// class; 1.6 before the kernel of December 2026 was 2-6x faster on this tiny
+/// lattice), with the probes thinned to every 8th step so that the result
+/// file stays a few MB.
 inline v1::Scenario long_scenario(double seconds_in_release = 4) {
-  return small_scenario(seconds_in_release * 1.6 / kSlowdown);
+  v1::Scenario s = small_scenario(seconds_in_release * 16 / kSlowdown);
+  s.mutable_outputs()->set_probe_interval(0.005);
+  return s;
 }
 
 /// The `ldemd worker` processes whose parent is `parent` (zombies too, so
@@ -396,6 +402,11 @@ inline std::uint64_t wait_for_checkpoint(v1::JobService::Stub& stub, const std::
     auto job = get_job(stub, id);
     if (job && job->checkpoint_step() > 0 && job->progress().step() > job->checkpoint_step()) {
       return job->checkpoint_step();
+    }
+    if (job && job->state() != v1::Job::QUEUED && job->state() != v1::Job::RUNNING) {
+      ADD_FAILURE() << "job " << id << " ended (" << v1::Job::State_Name(job->state())
+                    << ") before it wrote a checkpoint: its scenario is too short";
+      return 0;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // Row-by-row gather. For one row of nodes (fixed j, k), each of the 14 bar
-// families adds its bar ends to a row force buffer in one branch-free,
-// vectorised pass; ghost slots and a shared zero row stand in for bars and
-// nodes beyond the box (their stiffness is zero). A bar's force on its two
-// ends is computed from exactly negated operands, so Newton's third law holds
-// to the bit.
+// families adds its bar ends to the nodes' forces, and the nodes are updated,
+// in one branch-free pass over whole vectors (simd_lanes.hpp); ghost slots and
+// a shared zero row stand in for bars and nodes beyond the box (their
+// stiffness is zero). A bar's force on its two ends is computed from exactly
+// negated operands, so Newton's third law holds to the bit.
 #include "solver/lattice_kernel.hpp"
 
 #include <omp.h>
@@ -53,9 +53,9 @@ template <int S>
   }
 }
 
-// (The per-bar and per-node functions are always inlined: a call left in the
-// sweep's simd loop keeps it from vectorising, and GCC's inliner gives up on
-// some of the 14-bar loops.)
+// (The per-bar and per-node functions are always inlined, so that a vector of
+// nodes' 14 bar ends stay in registers: GCC's inliner gives up on some of the
+// 14-bar loops otherwise.)
 // A bar end seen from node A: the bar vector X = (SX, SY, SZ) * h points
 // from A to B. Nonlinear: the axial force k (l - L0) along the current bar
 // d = X + du, as k (l^2 - L0^2) / ((l + L0) l) with l^2 - L0^2 = du.(X + d)
@@ -118,65 +118,16 @@ template <bool kNL, bool kDmg, int SX, int SY, int SZ, bool kVol = false>
 // The central-difference update of one row, fused into its force sweep:
 // v^{n+1/2} = a v + b F, u^{n+1} = u + dt v^{n+1/2} and the ledger's
 // sum c dt vbar^2 (material, and absorbing layer with kLayer). Pointers at
-// the row's node 0; a DOF held across the row gets v = 0.
+// the row's node 0; a DOF held across the row gets v = 0 (keep = 0).
 struct RowUpdate {
   const double* a;
   const double* b;
   const double* damping_dt;
-  const double* layer_damping_dt;
+  const double* layer_damping_dt;  // null without an absorbing layer
   double* v[3];
   double* u_next[3];
-  bool held[3];
+  double keep[3];  // 0 where the row holds the axis, else 1
   double dt;
-};
-
-// Row r of node coefficients c and node state s (null without a layer).
-RowUpdate row_update(std::size_t r, std::size_t row_stride, const NodeCoefficients& c, NodeState& s,
-                     double dt) {
-  const std::size_t o = r * row_stride + 1;
-  const unsigned held = c.row_held[r];
-  return {c.a.data() + o,
-          c.b.data() + o,
-          c.damping_dt.data() + o,
-          c.layer_damping_dt.empty() ? nullptr : c.layer_damping_dt.data() + o,
-          {s.v[0].data() + o, s.v[1].data() + o, s.v[2].data() + o},
-          {s.u_next[0].data() + o, s.u_next[1].data() + o, s.u_next[2].data() + o},
-          {(held & 1u) != 0, (held & 2u) != 0, (held & 4u) != 0},
-          dt};
-}
-
-// The row's update operands as restrict pointers, taken before the sweep's
-// loop: through the struct, every store could change the pointers, and the
-// loop would not vectorise.
-struct NodeUpdate {
-  const double* __restrict a;
-  const double* __restrict b;
-  const double* __restrict damping_dt;
-  const double* __restrict layer_damping_dt;
-  double* __restrict vx;
-  double* __restrict vy;
-  double* __restrict vz;
-  double* __restrict nx;
-  double* __restrict ny;
-  double* __restrict nz;
-  double keep_x, keep_y, keep_z;  // 0 where the row holds the axis, else 1
-  double dt;
-
-  explicit NodeUpdate(const RowUpdate& up)
-      : a(up.a),
-        b(up.b),
-        damping_dt(up.damping_dt),
-        layer_damping_dt(up.layer_damping_dt),
-        vx(up.v[0]),
-        vy(up.v[1]),
-        vz(up.v[2]),
-        nx(up.u_next[0]),
-        ny(up.u_next[1]),
-        nz(up.u_next[2]),
-        keep_x(up.held[0] ? 0.0 : 1.0),
-        keep_y(up.held[1] ? 0.0 : 1.0),
-        keep_z(up.held[2] ? 0.0 : 1.0),
-        dt(up.dt) {}
 
   // The update of lanes i.. from their forces g: adds to the ledger's sums.
   template <bool kLayer>
@@ -184,26 +135,42 @@ struct NodeUpdate {
                                     const Lanes& az, const Lanes& gx, const Lanes& gy,
                                     const Lanes& gz, Lanes& dissipated, Lanes& absorbed) const {
     const Lanes ai = load(a + i), bi = load(b + i);
-    const Lanes vx0 = load(vx + i), vy0 = load(vy + i), vz0 = load(vz + i);
-    const Lanes wx = keep_x * (ai * vx0 + bi * gx);
-    const Lanes wy = keep_y * (ai * vy0 + bi * gy);
-    const Lanes wz = keep_z * (ai * vz0 + bi * gz);
-    const Lanes mx = 0.5 * (vx0 + wx), my = 0.5 * (vy0 + wy), mz = 0.5 * (vz0 + wz);
+    const Lanes vx = load(v[0] + i), vy = load(v[1] + i), vz = load(v[2] + i);
+    const Lanes wx = keep[0] * (ai * vx + bi * gx);
+    const Lanes wy = keep[1] * (ai * vy + bi * gy);
+    const Lanes wz = keep[2] * (ai * vz + bi * gz);
+    const Lanes mx = 0.5 * (vx + wx), my = 0.5 * (vy + wy), mz = 0.5 * (vz + wz);
     const Lanes vbar2 = mx * mx + my * my + mz * mz;
     dissipated += load(damping_dt + i) * vbar2;
     if constexpr (kLayer) absorbed += load(layer_damping_dt + i) * vbar2;
-    store(wx, vx + i);
-    store(wy, vy + i);
-    store(wz, vz + i);
-    store(ax + dt * wx, nx + i);
-    store(ay + dt * wy, ny + i);
-    store(az + dt * wz, nz + i);
+    store(wx, v[0] + i);
+    store(wy, v[1] + i);
+    store(wz, v[2] + i);
+    store(ax + dt * wx, u_next[0] + i);
+    store(ay + dt * wy, u_next[1] + i);
+    store(az + dt * wz, u_next[2] + i);
   }
 };
 
+// Row r of node coefficients c and node state s.
+RowUpdate row_update(std::size_t r, std::size_t row_stride, const NodeCoefficients& c, NodeState& s,
+                     double dt) {
+  const std::size_t o = r * row_stride + 1;
+  const unsigned held = c.row_held[r];
+  auto keep = [held](unsigned axis) { return held & (1u << axis) ? 0.0 : 1.0; };
+  return {c.a.data() + o,
+          c.b.data() + o,
+          c.damping_dt.data() + o,
+          c.layer_damping_dt.empty() ? nullptr : c.layer_damping_dt.data() + o,
+          {s.v[0].data() + o, s.v[1].data() + o, s.v[2].data() + o},
+          {s.u_next[0].data() + o, s.u_next[1].data() + o, s.u_next[2].data() + o},
+          {keep(0), keep(1), keep(2)},
+          dt};
+}
+
 // The listed DOFs of row r (held ones and dashpots: their own a, b) redone
-// after the sweep from their old velocities, saved
-// in `v_old` before it, and their share of the sums corrected. `f` holds the
+// after the sweep from their old velocities, saved in `v_old` before it, and
+// their share of the sums corrected. `f` holds the
 // sweep's internal forces of the row, u the row's displacements.
 template <bool kLayer>
 void redo_listed(std::size_t r, const NodeCoefficients& c, const RowUpdate& up,
@@ -260,7 +227,6 @@ StepDissipation gather_corner_row(const Lattice& lat, const RowAccess& rows,
   Ends d[8];
   corner_diagonals(lat, rows, j, k, kVol ? &loads->centre : nullptr, d);
   const double* q = kVol ? rows.corner_scalar(loads->corner, j, k) + 1 : nullptr;
-  const NodeUpdate update(up);
   Lanes dissipated(0.0), absorbed(0.0);
   for (std::size_t i = 0; i < n; i += kLanes) {
     const Lanes ax = load(self.x + i), ay = load(self.y + i), az = load(self.z + i);
@@ -283,7 +249,7 @@ StepDissipation gather_corner_row(const Lattice& lat, const RowAccess& rows,
     store(gx, fx + i);
     store(gy, fy + i);
     store(gz, fz + i);
-    if constexpr (kUpdate) update.apply<kLayer>(i, ax, ay, az, gx, gy, gz, dissipated, absorbed);
+    if constexpr (kUpdate) up.apply<kLayer>(i, ax, ay, az, gx, gy, gz, dissipated, absorbed);
   }
   return {stdx::reduce(dissipated), stdx::reduce(absorbed)};
 }
@@ -313,7 +279,6 @@ StepDissipation gather_centre_row(const Lattice& lat, const RowAccess& rows,
       ends(rows.centre_bars(kCentreZ, j, k), 1, shift(rows.centre(j, k + 1), 1), ref[kCentreZ]),
       ends(rows.centre_bars(kCentreZ, j, k - 1), 1, shift(rows.centre(j, k - 1), 1), ref[kCentreZ]),
   };
-  const NodeUpdate update(up);
   Lanes dissipated(0.0), absorbed(0.0);
   for (std::size_t i = 0; i < n; i += kLanes) {
     const Lanes ax = load(self.x + i), ay = load(self.y + i), az = load(self.z + i);
@@ -336,7 +301,7 @@ StepDissipation gather_centre_row(const Lattice& lat, const RowAccess& rows,
     store(gx, fx + i);
     store(gy, fy + i);
     store(gz, fz + i);
-    if constexpr (kUpdate) update.apply<kLayer>(i, ax, ay, az, gx, gy, gz, dissipated, absorbed);
+    if constexpr (kUpdate) up.apply<kLayer>(i, ax, ay, az, gx, gy, gz, dissipated, absorbed);
   }
   return {stdx::reduce(dissipated), stdx::reduce(absorbed)};
 }

@@ -11,10 +11,14 @@
 #include <cstddef>
 // GCC 12's AVX-512 intrinsics warn about their own _mm512_undefined_pd()
 // (-Wmaybe-uninitialized, GCC bug 105593) wherever they are inlined.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <experimental/simd>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 namespace ldem::simd {
 

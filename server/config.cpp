@@ -109,6 +109,10 @@ void apply_defaults(v1::DaemonConfig& c) {
   if (c.log_format().empty()) c.set_log_format("text");
   if (c.fetch_chunk_bytes() == 0) c.set_fetch_chunk_bytes(1u << 20);
   if (c.shutdown_grace_seconds() == 0) c.set_shutdown_grace_seconds(10);
+  if (c.executor().empty()) c.set_executor("local");
+  if (c.executor() == "slurm" && c.slurm().poll_interval_seconds() == 0) {
+    c.mutable_slurm()->set_poll_interval_seconds(2);
+  }
 }
 
 Status check_config(const v1::DaemonConfig& c) {
@@ -177,6 +181,37 @@ Status check_config(const v1::DaemonConfig& c) {
                      "and tls.key_file, listen on 127.0.0.1, or set "
                      "insecure_allow_plaintext_tokens (--insecure-allow-plaintext-tokens)");
     }
+  }
+  if (c.executor() != "local" && c.executor() != "slurm") {
+    add("executor", "must be \"local\" or \"slurm\", got \"" + c.executor() + "\"");
+  }
+  if (c.executor() == "slurm") {
+    const auto& slurm = c.slurm();
+    if (slurm.shared_dir().empty()) {
+      add("slurm.shared_dir",
+          "is required with executor \"slurm\": a directory every compute node sees at the "
+          "same path");
+    } else if (!std::filesystem::path(slurm.shared_dir()).is_absolute()) {
+      add("slurm.shared_dir",
+          "must be an absolute path (the nodes resolve it), got \"" + slurm.shared_dir() + "\"");
+    }
+    if (!slurm.ldemd_path().empty() && !std::filesystem::path(slurm.ldemd_path()).is_absolute()) {
+      add("slurm.ldemd_path", "must be an absolute path, got \"" + slurm.ldemd_path() + "\"");
+    }
+    if (!std::isfinite(slurm.poll_interval_seconds()) || slurm.poll_interval_seconds() <= 0) {
+      add("slurm.poll_interval_seconds",
+          "must be > 0, got " + std::to_string(slurm.poll_interval_seconds()));
+    }
+    for (int i = 0; i < slurm.sbatch_extra_args_size(); ++i) {
+      if (slurm.sbatch_extra_args(i).rfind("-", 0) != 0) {
+        add("slurm.sbatch_extra_args[" + std::to_string(i) + "]",
+            "must be an option starting with '-' (one per entry, e.g. \"--qos=normal\"), got \"" +
+                slurm.sbatch_extra_args(i) + "\"");
+      }
+    }
+  } else if (c.has_slurm()) {
+    add("slurm", "is set but executor is \"" + c.executor() +
+                     "\": set executor: \"slurm\" or remove the slurm block");
   }
   if (c.retention().max_age_days() < 0) {
     add("retention.max_age_days",

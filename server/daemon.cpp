@@ -22,9 +22,11 @@
 #include "event_log.hpp"
 #include "job_service.hpp"
 #include "job_store.hpp"
+#include "local_executor.hpp"
 #include "malformed_request.hpp"
 #include "metrics.hpp"
 #include "scheduler.hpp"
+#include "slurm_executor.hpp"
 
 namespace ldem::server {
 namespace {
@@ -60,7 +62,11 @@ void block_stop_signals() {
 
 int run_daemon(const v1::DaemonConfig& config) {
   const fs::path data_dir = config.data_dir();
-  const JobPaths paths{data_dir / "results", data_dir / "checkpoints"};
+  // The database stays in data_dir; with Slurm, what workers write goes to
+  // the directory the compute nodes share.
+  const bool slurm = config.executor() == "slurm";
+  const JobPaths paths = slurm ? SlurmExecutor::paths(config)
+                               : JobPaths{data_dir / "results", data_dir / "checkpoints"};
   std::error_code ec;
   for (const fs::path& dir : {data_dir, paths.results, paths.checkpoints}) {
     fs::create_directories(dir, ec);
@@ -96,7 +102,18 @@ int run_daemon(const v1::DaemonConfig& config) {
   EventLog log(*store.value());
   Metrics metrics;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  Scheduler scheduler(config, self, paths, *store.value(), log, metrics);
+  std::unique_ptr<Executor> executor;
+  if (slurm) {
+    auto created = SlurmExecutor::create(config, self);
+    if (!created.ok()) {
+      spdlog::critical("{}", created.status().to_string());
+      return 1;
+    }
+    executor = std::move(created).value();
+  } else {
+    executor = std::make_unique<LocalExecutor>(self, config.worker_memory_limit_bytes(), paths);
+  }
+  Scheduler scheduler(config, *executor, paths, *store.value(), log, metrics);
   if (Status recovered = scheduler.recover(); !recovered.ok()) {
     spdlog::critical("recovery failed: {}", recovered.to_string());
     return 1;

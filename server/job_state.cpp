@@ -149,6 +149,10 @@ Transition worker_ended(const v1::Job& job, const WorkerEnd& end_of_worker, cons
     interrupted(t, end_of_worker.policy.max_attempts, "the daemon is shutting down", now);
   } else if (!end_of_worker.interruption.empty() && !outcome && !job.cancel_requested()) {
     interrupted(t, end_of_worker.policy.max_attempts, end_of_worker.interruption, now);
+  } else if (!end_of_worker.exit.cancelled_outside.empty() && !job.cancel_requested() &&
+             (!outcome || outcome->state() == v1::Job::CANCELLED)) {
+    // An operator's scancel: not a crash to retry, and said so.
+    end(t, v1::Job::CANCELLED, end_of_worker.exit.cancelled_outside, now);
   } else if (!outcome && !job.cancel_requested() &&
              crashes < end_of_worker.policy.max_worker_crashes) {
     const double backoff =

@@ -23,7 +23,7 @@
 #include "common/status.hpp"
 #include "ldem/v1/service.pb.h"
 #include "ldem/v1/worker.pb.h"
-#include "worker_process.hpp"
+#include "worker.hpp"
 
 namespace ldem::server::job_state {
 
@@ -86,8 +86,10 @@ struct WorkerEnd {
 /// (TOO_MANY_ATTEMPTS instead after max_attempts such stops in a row without a
 /// new checkpoint), or when its worker crashed
 /// before max_worker_crashes (with a backoff of crash_backoff_seconds x 2^(n-1)
-/// after the n-th). A job no longer RUNNING (deleted, settled) is left as it
-/// is, with no events.
+/// after the n-th). A worker cancelled outside ldem (`exit.cancelled_outside`,
+/// an operator's scancel) ends its job CANCELLED with that reason, unless it
+/// reported another outcome. A job no longer RUNNING (deleted, settled) is
+/// left as it is, with no events.
 Transition worker_ended(const v1::Job& job, const WorkerEnd& end, const Timestamp& now);
 
 /// AIP-151 cancel: QUEUED -> CANCELLED now; RUNNING is marked and its worker

@@ -76,17 +76,33 @@ int main(int argc, char** argv) {
                "Stop running workers at shutdown (re-queued) instead of re-adopting them");
   app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
 
+  // Either a local worker's descriptors or a Slurm worker's files.
   int worker_fd = -1, events_fd = -1;
+  std::string start_file, events_file;
   auto* worker = app.add_subcommand("worker", "Run one job for the daemon (internal)");
-  worker->add_option("--fd", worker_fd, "The socket the daemon sends the job on")->required();
-  worker->add_option("--events-fd", events_fd, "The job's event spool file")->required();
+  auto* fd_option = worker->add_option("--fd", worker_fd, "The socket the daemon sends the job on");
+  auto* events_fd_option =
+      worker->add_option("--events-fd", events_fd, "The job's event spool file, open");
+  auto* start_file_option =
+      worker->add_option("--start-file", start_file, "The job's WorkerStart (executor slurm)");
+  auto* events_file_option =
+      worker->add_option("--events-file", events_file, "The job's event spool (executor slurm)");
+  fd_option->needs(events_fd_option)->excludes(start_file_option);
+  events_fd_option->needs(fd_option)->excludes(events_file_option);
+  start_file_option->needs(events_file_option);
+  events_file_option->needs(start_file_option);
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (worker->parsed()) return worker_main(worker_fd, events_fd);
+  if (worker->parsed()) {
+    if (!start_file.empty()) return worker_main_from_files(start_file, events_file);
+    if (worker_fd >= 0) return worker_main(worker_fd, events_fd);
+    std::cerr << "ldemd worker: needs --fd and --events-fd, or --start-file and --events-file\n";
+    return 2;
+  }
 
   flags.set_listen_address(listen);
   flags.set_data_dir(data_dir);

@@ -47,6 +47,14 @@ void remove_result(const JobPaths& paths, const std::string& job_id) {
   remove_partial_result(paths, job_id);
 }
 
+// What a worker's run leaves beside its checkpoint: its spool, its stderr and
+// (a Slurm worker's) start message.
+void remove_worker_files(const JobPaths& paths, const std::string& job_id) {
+  remove_quietly(paths.events_spool(job_id));
+  remove_quietly(paths.worker_log(job_id));
+  remove_quietly(paths.worker_start(job_id));
+}
+
 // The checkpoint, the `.partial` a killed writer may have left beside it and
 // its snapshot archive.
 void remove_checkpoint(const JobPaths& paths, const std::string& job_id) {
@@ -55,10 +63,10 @@ void remove_checkpoint(const JobPaths& paths, const std::string& job_id) {
 
 }  // namespace
 
-Scheduler::Scheduler(const v1::DaemonConfig& config, fs::path worker_binary, JobPaths paths,
+Scheduler::Scheduler(const v1::DaemonConfig& config, Executor& executor, JobPaths paths,
                      JobStore& store, EventLog& log, Metrics& metrics)
     : config_(config),
-      worker_binary_(std::move(worker_binary)),
+      executor_(executor),
       paths_(std::move(paths)),
       store_(store),
       log_(log),
@@ -113,11 +121,10 @@ Status Scheduler::recover() {
   for (const v1::Job& interrupted : running.value()) {
     const std::string& id = interrupted.job_id();
     if (interrupted.has_worker()) {
-      auto worker = WorkerProcess::adopt(interrupted.worker(), paths_.events_spool(id),
-                                         paths_.worker_log(id));
+      auto worker = executor_.adopt(id, interrupted.worker());
       if (worker.ok()) {
-        spdlog::info("job {}: re-adopted its worker (pid {}, {}), events from byte {}", id,
-                     interrupted.worker().pid(),
+        spdlog::info("job {}: re-adopted its worker ({}, {}), events from byte {}", id,
+                     worker.value()->name(),
                      worker.value()->alive_at_start() ? "running" : "ended meanwhile",
                      interrupted.worker().events_offset());
         const bool alive = worker.value()->alive_at_start();
@@ -158,7 +165,7 @@ Status Scheduler::recover() {
 }
 
 void Scheduler::watch_worker(const std::string& job_id, int attempt,
-                             std::unique_ptr<WorkerProcess> worker) {
+                             std::unique_ptr<Worker> worker) {
   std::lock_guard lock(mutex_);
   Running& r = running_[job_id];
   r.worker = std::move(worker);
@@ -242,26 +249,20 @@ bool Scheduler::start_next() {
   }
   if (resume) start.set_resume_from(checkpoint.string());
 
-  auto worker =
-      scenario
-          ? WorkerProcess::spawn(worker_binary_, config_.worker_memory_limit_bytes(),
-                                 paths_.events_spool(id), paths_.worker_log(id))
-          : Result<std::unique_ptr<WorkerProcess>>(Status(StatusCode::kDataLoss,
-                                                          "the job's scenario is missing from the "
-                                                          "database",
-                                                          "INTERNAL"));
+  auto worker = scenario ? executor_.launch(id)
+                         : Result<std::unique_ptr<Worker>>(Status(
+                               StatusCode::kDataLoss,
+                               "the job's scenario is missing from the database", "INTERNAL"));
   const std::string message = t.events.front().state_change().message();
   if (!worker.ok()) {
     job_state::Transition failed = job_state::spawn_failed(t.job, worker.status(), now_timestamp());
     failed.events.insert(failed.events.begin(), t.events.begin(), t.events.end());
     t = std::move(failed);
-    remove_quietly(paths_.events_spool(id));
-    remove_quietly(paths_.worker_log(id));
+    remove_worker_files(paths_, id);
     spdlog::error("job {}: QUEUED -> FAILED: {}", id, t.job.failure().message());
   } else {
     *t.job.mutable_worker() = worker.value()->record();
-    spdlog::info("job {}: QUEUED -> RUNNING ({}, worker pid {})", id, message,
-                 worker.value()->pid());
+    spdlog::info("job {}: QUEUED -> RUNNING ({}, worker {})", id, message, worker.value()->name());
   }
   auto stored = store(id, t);
   if (!stored.ok()) {
@@ -279,7 +280,7 @@ bool Scheduler::start_next() {
   return true;
 }
 
-void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker) {
+void Scheduler::supervise(std::string job_id, int attempt, Worker& worker) {
   std::optional<v1::WorkerOutcome> outcome;
   std::vector<v1::JobEvent> batch;
   std::optional<v1::Progress> progress;
@@ -346,18 +347,19 @@ void Scheduler::supervise(std::string job_id, int attempt, WorkerProcess& worker
   }
   flush();
   if (worker.detached() && !outcome) {
-    spdlog::info("job {}: left running in worker pid {} for the next daemon", job_id, worker.pid());
+    spdlog::info("job {}: left running in worker {} for the next daemon", job_id, worker.name());
   } else {
     const WorkerExit exit = worker.wait();
     // An adopted worker that ended without a word may never have got its job
     // (the previous daemon died between recording it and sending it; the
     // worker then exits as soon as it notices). Like a reboot, that is not
     // counted as the job's own crash (should it have crashed, max_attempts
-    // still bounds the retries).
-    std::string interruption;
-    if (!worker.from_this_boot()) {
+    // still bounds the retries). So is a node failure the executor reports.
+    std::string interruption = exit.interrupted_by;
+    if (interruption.empty() && !worker.from_this_boot()) {
       interruption = "the machine restarted during attempt " + std::to_string(attempt);
-    } else if (worker.adopted() && first_offset == 0 && worker.events_read() == 0) {
+    } else if (interruption.empty() && worker.adopted() && first_offset == 0 &&
+               worker.events_read() == 0) {
       interruption = "the daemon stopped as it started attempt " + std::to_string(attempt);
     }
     finish(job_id, outcome, exit, std::move(interruption));
@@ -417,16 +419,12 @@ void Scheduler::finish(const std::string& job_id, const std::optional<v1::Worker
     spdlog::warn("job {}: worker ended ({}), job not updated: {}", job_id, exit.describe(),
                  finished.status().message());
     // A deleted job's files go; otherwise the spool stays for a restart.
-    if (finished.status().code() == StatusCode::kNotFound) {
-      remove_quietly(paths_.events_spool(job_id));
-      remove_quietly(paths_.worker_log(job_id));
-    }
+    if (finished.status().code() == StatusCode::kNotFound) remove_worker_files(paths_, job_id);
     return;
   }
   const v1::Job& job = finished->job;
   // The job is no longer RUNNING: nobody reads the spool again.
-  remove_quietly(paths_.events_spool(job_id));
-  remove_quietly(paths_.worker_log(job_id));
+  remove_worker_files(paths_, job_id);
   if (finished->actions.backoff_seconds > 0) {
     std::lock_guard lock(mutex_);
     not_before_[job_id] =
@@ -494,8 +492,7 @@ Status Scheduler::remove(const std::string& job_id) {
   log_.forget(job_id);
   remove_result(paths_, job_id);
   remove_checkpoint(paths_, job_id);
-  remove_quietly(paths_.events_spool(job_id));
-  remove_quietly(paths_.worker_log(job_id));
+  remove_worker_files(paths_, job_id);
   spdlog::info("job {}: deleted", job_id);
   return {};
 }

@@ -15,41 +15,22 @@
 #include <thread>
 
 #include "event_log.hpp"
+#include "executor.hpp"
 #include "fair_share.hpp"
+#include "job_paths.hpp"
 #include "job_state.hpp"
 #include "job_store.hpp"
 #include "ldem/v1/daemon_config.pb.h"
 #include "metrics.hpp"
-#include "worker_process.hpp"
 
 namespace ldem::server {
 
-/// Where a job's files live under the data directory.
-struct JobPaths {
-  std::filesystem::path results, checkpoints;
-  std::filesystem::path result(const std::string& job_id) const {
-    return results / (job_id + ".h5");
-  }
-  std::filesystem::path checkpoint(const std::string& job_id) const {
-    return checkpoints / (job_id + ".ckpt");
-  }
-  /// The running worker's stderr (its tail goes into a crash's failure reason).
-  std::filesystem::path worker_log(const std::string& job_id) const {
-    return checkpoints / (job_id + ".worker.log");
-  }
-  /// The running worker's events, appended by it and tailed by the daemon.
-  std::filesystem::path events_spool(const std::string& job_id) const {
-    return checkpoints / (job_id + ".events");
-  }
-};
-
 class Scheduler {
  public:
-  /// `config` has its defaults applied; `worker_binary` is run as
-  /// `<worker_binary> worker --fd 3`. All references are lent and must
-  /// outlive the scheduler.
-  Scheduler(const v1::DaemonConfig& config, std::filesystem::path worker_binary, JobPaths paths,
-            JobStore& store, EventLog& log, Metrics& metrics);
+  /// `config` has its defaults applied; workers are started by `executor`.
+  /// All references are lent and must outlive the scheduler.
+  Scheduler(const v1::DaemonConfig& config, Executor& executor, JobPaths paths, JobStore& store,
+            EventLog& log, Metrics& metrics);
   ~Scheduler();
 
   /// Before start(): the workers of jobs left RUNNING by a previous daemon
@@ -88,7 +69,7 @@ class Scheduler {
 
  private:
   struct Running {
-    std::unique_ptr<WorkerProcess> worker;
+    std::unique_ptr<Worker> worker;
     std::thread thread;
     bool finished = false;
     std::chrono::steady_clock::time_point signalled_at{};
@@ -98,8 +79,8 @@ class Scheduler {
   void loop();
   bool start_next();  // true when a job was started
   // Runs supervise() for `worker` (job_mutex_ or no other thread running).
-  void watch_worker(const std::string& job_id, int attempt, std::unique_ptr<WorkerProcess> worker);
-  void supervise(std::string job_id, int attempt, WorkerProcess& worker);
+  void watch_worker(const std::string& job_id, int attempt, std::unique_ptr<Worker> worker);
+  void supervise(std::string job_id, int attempt, Worker& worker);
   void finish(const std::string& job_id, const std::optional<v1::WorkerOutcome>& outcome,
               const WorkerExit& exit, std::string interruption);
   // Publishes `t`'s events with its job record (job_mutex_ held by the caller).
@@ -108,7 +89,7 @@ class Scheduler {
   void apply_retention();
 
   const v1::DaemonConfig& config_;
-  const std::filesystem::path worker_binary_;
+  Executor& executor_;
   const JobPaths paths_;
   JobStore& store_;
   EventLog& log_;

@@ -7,7 +7,12 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+#include <string.h>
+
+#include <fstream>
 #include <new>
+#include <sstream>
 #include <stop_token>
 #include <thread>
 
@@ -101,14 +106,9 @@ v1::WorkerOutcome run_job(const v1::WorkerStart& start, int fd, std::stop_source
   return outcome;
 }
 
-}  // namespace
-
-int worker_main(int start_fd, int events_fd) {
-  // No parent-death signal: a worker outlives its daemon, whose successor
-  // re-adopts it. A daemon that dies before sending the start message (it
-  // sends it once the job's record names this process) ends it here.
-  // SIGTERM is the cancel request: taken synchronously by one thread that
-  // asks the run to stop; the run checks between steps.
+// SIGTERM is the cancel request: taken synchronously by one thread that asks
+// the run to stop; the run checks between steps.
+std::stop_source& stop_on_sigterm() {
   sigset_t term;
   sigemptyset(&term);
   sigaddset(&term, SIGTERM);
@@ -118,14 +118,10 @@ int worker_main(int start_fd, int events_fd) {
     int signal = 0;
     if (sigwait(&term, &signal) == 0) stop.request_stop();
   }).detach();
+  return stop;
+}
 
-  v1::WorkerStart start;
-  MessageReader reader(start_fd);
-  if (reader.read(start) != MessageReader::Result::Message) {
-    spdlog::error("worker: no start message from the daemon");
-    return 1;
-  }
-  ::close(start_fd);
+int run_worker(const v1::WorkerStart& start, int events_fd, std::stop_source& stop) {
   spdlog::set_level(spdlog::level::warn);
   v1::WorkerEvent last;
   try {
@@ -143,6 +139,44 @@ int worker_main(int start_fd, int events_fd) {
                              limit_text + " (`ldemctl validate` prints the estimate)");
   }
   return write_message(events_fd, last) ? 0 : 1;
+}
+
+}  // namespace
+
+int worker_main(int start_fd, int events_fd) {
+  // No parent-death signal: a worker outlives its daemon, whose successor
+  // re-adopts it. A daemon that dies before sending the start message (it
+  // sends it once the job's record names this process) ends it here.
+  std::stop_source& stop = stop_on_sigterm();
+  v1::WorkerStart start;
+  MessageReader reader(start_fd);
+  if (reader.read(start) != MessageReader::Result::Message) {
+    spdlog::error("worker: no start message from the daemon");
+    return 1;
+  }
+  ::close(start_fd);
+  return run_worker(start, events_fd, stop);
+}
+
+int worker_main_from_files(const std::filesystem::path& start_file,
+                           const std::filesystem::path& events_file) {
+  std::stop_source& stop = stop_on_sigterm();
+  std::ifstream in(start_file, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  v1::WorkerStart start;
+  if (!in || !start.ParseFromString(bytes.str())) {
+    spdlog::error("worker: --start-file {}: cannot read a start message from it",
+                  start_file.string());
+    return 1;
+  }
+  // Created (and truncated) by the daemon before it submitted this job.
+  const int events_fd = ::open(events_file.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (events_fd < 0) {
+    spdlog::error("worker: --events-file {}: {}", events_file.string(), strerror(errno));
+    return 1;
+  }
+  return run_worker(start, events_fd, stop);
 }
 
 }  // namespace ldem::server

@@ -27,20 +27,6 @@ namespace {
 // events, against wake-ups of an idle job.
 constexpr int kSpoolPollMilliseconds = 20;
 
-// The last non-empty lines of a file, at most about 1 KiB.
-std::string read_tail(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::string line, tail;
-  std::vector<std::string> lines;
-  while (std::getline(in, line)) {
-    if (!line.empty()) lines.push_back(line);
-  }
-  for (auto it = lines.rbegin(); it != lines.rend() && tail.size() < 1024; ++it) {
-    tail = *it + (tail.empty() ? "" : "; ") + tail;
-  }
-  return tail;
-}
-
 int open_pidfd(pid_t pid) { return int(::syscall(SYS_pidfd_open, pid, 0)); }
 
 // This boot of the machine: a recorded pid means nothing after a reboot.
@@ -74,14 +60,6 @@ std::optional<ProcessStat> process_stat(pid_t pid) {
 }
 
 }  // namespace
-
-std::string WorkerExit::describe() const {
-  if (!status_known) return "ended (its exit status is unknown: a previous daemon started it)";
-  if (signal != 0) {
-    return "killed by signal " + std::to_string(signal) + " (" + ::strsignal(signal) + ")";
-  }
-  return "exited with code " + std::to_string(exit_code);
-}
 
 Result<std::unique_ptr<WorkerProcess>> WorkerProcess::spawn(
     const std::filesystem::path& binary, std::uint64_t memory_limit_bytes,
@@ -271,7 +249,7 @@ WorkerExit WorkerProcess::wait() {
     while (pidfd_ >= 0 && ::poll(&p, 1, -1) < 0 && errno == EINTR) {
     }
     exit.status_known = false;
-    exit.stderr_tail = read_tail(stderr_path_);
+    exit.stderr_tail = last_lines(stderr_path_);
     return exit;
   }
   // Wait for the exit without reaping (the zombie keeps the pid), then reap
@@ -289,7 +267,7 @@ WorkerExit WorkerProcess::wait() {
   reaped_ = true;
   if (r == pid_ && WIFSIGNALED(status)) exit.signal = WTERMSIG(status);
   if (r == pid_ && WIFEXITED(status)) exit.exit_code = WEXITSTATUS(status);
-  exit.stderr_tail = read_tail(stderr_path_);
+  exit.stderr_tail = last_lines(stderr_path_);
   return exit;
 }
 

@@ -16,22 +16,11 @@
 
 #include "common/status.hpp"
 #include "framing.hpp"
-#include "ldem/v1/service.pb.h"
-#include "ldem/v1/worker.pb.h"
+#include "worker.hpp"
 
 namespace ldem::server {
 
-/// How a worker process ended.
-struct WorkerExit {
-  int exit_code = -1;  // when it exited
-  int signal = 0;      // when a signal ended it
-  // False for a re-adopted worker: only a parent learns how a process ended.
-  bool status_known = true;
-  std::string describe() const;  // "exited with code 1", "killed by signal 9 (Killed)"
-  std::string stderr_tail;       // the last lines the worker wrote to stderr
-};
-
-class WorkerProcess {
+class WorkerProcess final : public Worker {
  public:
   /// Starts `binary worker --fd 3 --events-fd 4` in a session of its own
   /// (it outlives the daemon), with a socket on fd 3, the event spool
@@ -51,42 +40,43 @@ class WorkerProcess {
   static Result<std::unique_ptr<WorkerProcess>> adopt(const v1::WorkerRecord& record,
                                                       const std::filesystem::path& spool_path,
                                                       const std::filesystem::path& stderr_path);
-  ~WorkerProcess();
+  ~WorkerProcess() override;
   WorkerProcess(const WorkerProcess&) = delete;
   WorkerProcess& operator=(const WorkerProcess&) = delete;
 
   /// Sends the job and closes the socket; the worker waits for it, and exits
   /// without it if the daemon dies first.
-  Status send_start(const v1::WorkerStart& start);
+  Status send_start(const v1::WorkerStart& start) override;
   /// What a restarted daemon needs to find this process again; its
   /// events_offset is the spool offset read so far.
-  v1::WorkerRecord record() const;
+  v1::WorkerRecord record() const override;
   /// Spool bytes taken by the events read so far (record()'s events_offset).
-  std::uint64_t events_read() const { return reader_.consumed(); }
+  std::uint64_t events_read() const override { return reader_.consumed(); }
+  std::string name() const override { return "pid " + std::to_string(pid_); }
   pid_t pid() const { return pid_; }
   /// True when the process was running when adopted (or was spawned).
-  bool alive_at_start() const { return pidfd_ >= 0; }
+  bool alive_at_start() const override { return pidfd_ >= 0; }
   /// True when a previous daemon started it.
-  bool adopted() const { return !child_; }
+  bool adopted() const override { return !child_; }
   /// False for a worker recorded before the machine last booted.
-  bool from_this_boot() const;
+  bool from_this_boot() const override;
 
   /// Blocks for the next event in the spool; none once the worker has ended
   /// and its spool is read (a torn last frame is dropped), the spool holds
   /// bytes that do not parse, or detach() was called.
-  std::optional<v1::WorkerEvent> next_event();
+  std::optional<v1::WorkerEvent> next_event() override;
   /// True when next_event() has one ready without waiting.
-  bool has_event_ready() const { return reader_.has_buffered_message(); }
+  bool has_event_ready() const override { return reader_.has_buffered_message(); }
   /// Sends `signal` to the worker (SIGTERM: cancel; SIGKILL: stop now). Safe
   /// from any thread; never reaches a process that reused the pid.
-  void signal(int signal);
+  void signal(int signal) override;
   /// Stops reading and leaves the process running (the daemon is exiting);
   /// next_event() returns none soon after, and the destructor leaves it be.
-  void detach() { detached_ = true; }
-  bool detached() const { return detached_; }
+  void detach() override { detached_ = true; }
+  bool detached() const override { return detached_; }
   /// Waits until the worker has ended and, when it is this daemon's child,
   /// reaps it.
-  WorkerExit wait();
+  WorkerExit wait() override;
 
  private:
   WorkerProcess(pid_t pid, int pidfd, bool child, int spool_fd, std::uint64_t offset,

@@ -92,6 +92,56 @@ TEST(Config, ADurationThatIsNotAFiniteNumberIsNamed) {
             (std::vector<std::string>{"checkpoint_interval_seconds", "shutdown_grace_seconds"}));
 }
 
+TEST(Config, TheExecutorIsLocalUnlessSlurmIsAskedFor) {
+  v1::DaemonConfig config;
+  apply_defaults(config);
+  EXPECT_EQ(config.executor(), "local");
+  EXPECT_FALSE(config.has_slurm());
+  EXPECT_TRUE(check_config(config).ok());
+  config.set_executor("slurm");
+  config.mutable_slurm()->set_shared_dir("/shared/ldem");
+  apply_defaults(config);
+  EXPECT_EQ(config.slurm().poll_interval_seconds(), 2);
+  EXPECT_TRUE(check_config(config).ok()) << check_config(config).to_string();
+}
+
+TEST(Config, BadSlurmSettingsAreNamedWithTheirKeyAndReason) {
+  v1::DaemonConfig config;
+  config.set_executor("slurm");
+  auto* slurm = config.mutable_slurm();
+  slurm->set_shared_dir("relative/dir");
+  slurm->set_ldemd_path("bin/ldemd");
+  slurm->set_poll_interval_seconds(-1);
+  slurm->add_sbatch_extra_args("--qos=normal");
+  slurm->add_sbatch_extra_args("04:00:00");
+  apply_defaults(config);
+  const Status s = check_config(config);
+  ASSERT_FALSE(s.ok());
+  std::vector<std::string> fields;
+  for (const auto& v : s.violations()) fields.push_back(v.field);
+  EXPECT_EQ(fields, (std::vector<std::string>{"slurm.shared_dir", "slurm.ldemd_path",
+                                              "slurm.poll_interval_seconds",
+                                              "slurm.sbatch_extra_args[1]"}));
+  EXPECT_NE(s.violations()[0].reason.find("absolute"), std::string::npos);
+
+  v1::DaemonConfig missing;
+  missing.set_executor("slurm");
+  apply_defaults(missing);
+  const Status no_dir = check_config(missing);
+  ASSERT_EQ(no_dir.violations().size(), 1u);
+  EXPECT_EQ(no_dir.violations()[0].field, "slurm.shared_dir");
+  EXPECT_NE(no_dir.violations()[0].reason.find("is required"), std::string::npos);
+
+  v1::DaemonConfig unknown;
+  unknown.set_executor("pbs");
+  unknown.mutable_slurm()->set_partition("debug");
+  apply_defaults(unknown);
+  const Status not_slurm = check_config(unknown);
+  fields.clear();
+  for (const auto& v : not_slurm.violations()) fields.push_back(v.field);
+  EXPECT_EQ(fields, (std::vector<std::string>{"executor", "slurm"}));
+}
+
 TEST(Config, OpenAccessMeansLoopbackOnly) {
   v1::DaemonConfig config;
   EXPECT_TRUE(is_open_access(config));

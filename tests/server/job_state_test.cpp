@@ -322,6 +322,42 @@ TEST(JobState, AWorkerLostToARebootIsAnInterruptionAndAnEndingClearsTheWorkerRec
   EXPECT_FALSE(recover(job, 3, at(9)).job.has_worker());
 }
 
+// An operator's scancel is not a crash to retry: the job ends CANCELLED with
+// the executor's reason, whether or not the worker reported its cancel; a
+// cancel ldem asked for keeps its own message.
+TEST(JobState, AWorkerCancelledOutsideLdemEndsTheJobCancelledWithTheReason) {
+  const std::string reason = "cancelled in Slurm (scancel of Slurm job 9)";
+  for (const bool reported : {false, true}) {
+    WorkerEnd cancelled =
+        ended(reported ? std::optional(outcome(v1::Job::CANCELLED)) : std::nullopt);
+    cancelled.exit.cancelled_outside = reason;
+    const Transition t = worker_ended(job_in(v1::Job::RUNNING, 1), cancelled, at(9));
+    EXPECT_EQ(t.job.state(), v1::Job::CANCELLED) << reported;
+    EXPECT_EQ(t.job.worker_crashes(), 0u);
+    ASSERT_GE(t.events.size(), 2u);
+    EXPECT_EQ(t.events[t.events.size() - 2].state_change().message(), reason);
+    const Transition asked =
+        worker_ended(job_in(v1::Job::RUNNING, 1, /*cancel_requested=*/true), cancelled, at(9));
+    EXPECT_EQ(asked.job.state(), v1::Job::CANCELLED);
+    EXPECT_EQ(asked.events[asked.events.size() - 2].state_change().message(), "cancelled");
+  }
+  // A worker that finished before the scancel reached it keeps its outcome.
+  WorkerEnd late = ended(outcome(v1::Job::SUCCEEDED));
+  late.exit.cancelled_outside = reason;
+  EXPECT_EQ(worker_ended(job_in(v1::Job::RUNNING, 1), late, at(9)).job.state(), v1::Job::SUCCEEDED);
+}
+
+// A node failure (the executor's interruption) re-queues without a crash.
+TEST(JobState, AnExecutorsInterruptionReQueuesTheJobWithoutCountingACrash) {
+  WorkerEnd lost = ended(std::nullopt);
+  lost.interruption = "Slurm job 7 ended NODE_FAIL (its node failed or it was preempted)";
+  const Transition t = worker_ended(job_in(v1::Job::RUNNING, 1), lost, at(9));
+  EXPECT_EQ(t.job.state(), v1::Job::QUEUED);
+  EXPECT_EQ(t.job.worker_crashes(), 0u);
+  EXPECT_NE(t.events.back().state_change().message().find("NODE_FAIL"), std::string::npos)
+      << t.events.back().state_change().message();
+}
+
 TEST(JobState, ProgressAndExpiryChangeTheRecordButNotTheState) {
   v1::Progress p;
   p.set_step(7);

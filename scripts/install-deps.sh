@@ -44,6 +44,8 @@ other_packages=(
   python3-h5netcdf
   # its install test: pip into a venv over these packages
   python3-venv python3-pip
+  # the loopback Slurm cluster of the `slurm` tests (deploy/slurm/)
+  slurm-wlm munge
 )
 
 packages=("${build_packages[@]}" "${other_packages[@]}")

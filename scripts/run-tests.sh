@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test: the release build's unit, validation, client and server tests
-# (the paper-sized runs need an optimised build) and a 90 s soak of the daemon
+# (the paper-sized runs need an optimised build), the `slurm` tests against a
+# loopback Slurm cluster started for them, and a 90 s soak of the daemon
 # (tests/soak), then the core's unit tests
 # again under AddressSanitizer + UndefinedBehaviorSanitizer, then the daemon's
 # tests under ThreadSanitizer (only those: they are the multi-threaded code);
@@ -9,7 +10,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh release
-ctest --preset release -j 2
+ctest --preset release -j 2 -LE slurm
+# executor "slurm" against a one-node Slurm cluster on 127.0.0.1 (deploy/slurm/).
+slurm_dir=$(mktemp -d /tmp/ldem-slurm-ci.XXXXXX)
+deploy/slurm/start-loopback-cluster.sh "$slurm_dir"
+SLURM_CONF="$slurm_dir/slurm.conf" LDEM_REQUIRE_SLURM=1 ctest --preset release -L slurm \
+  --output-on-failure || { deploy/slurm/stop-loopback-cluster.sh "$slurm_dir"; exit 1; }
+deploy/slurm/stop-loopback-cluster.sh "$slurm_dir"
 /usr/bin/python3 tests/soak/soak.py build/release/server/ldemd --seconds 90 --seed 1
 cmake --preset asan >/dev/null
 unit_tests=(ldem_bench)  # for bench_smoke, labelled unit too

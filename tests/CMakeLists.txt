@@ -61,6 +61,15 @@ foreach(name client results config progress examples install)
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;LDEMD=$<TARGET_FILE:ldemd>;LDEMCTL=$<TARGET_FILE:ldemctl>;LDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
 
+# executor "slurm" against a real cluster (deploy/slurm/start-loopback-cluster.sh;
+# scripts/run-tests.sh starts one): skipped (77) where no cluster answers.
+add_test(NAME python.slurm
+  COMMAND /usr/bin/python3 test_slurm.py
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python.slurm PROPERTIES LABELS slurm TIMEOUT 600 SKIP_RETURN_CODE 77
+  ENVIRONMENT
+  "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;LDEMD=$<TARGET_FILE:ldemd>;LDEMCTL=$<TARGET_FILE:ldemctl>;LDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
 # deploy/: the container recipe and the systemd unit read as a linter would
 # (no container engine here), and systemd-analyze verify where it exists.
 add_test(NAME deploy.container_recipe

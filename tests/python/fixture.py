@@ -102,8 +102,13 @@ class Daemon:
                 self.process.kill()
                 self.process.wait()
 
-    def restart(self, down_for: float = 0.0):
-        self._terminate()
+    def restart(self, down_for: float = 0.0, kill: bool = False):
+        """SIGTERM (or, with `kill`, SIGKILL) and start again on the same port."""
+        if kill:
+            self.process.kill()
+            self.process.wait()
+        else:
+            self._terminate()
         time.sleep(down_for)
         if self._start(self.address) != self.port:
             raise RuntimeError("ldemd came back on another port")

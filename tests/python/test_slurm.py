@@ -1,0 +1,142 @@
+# SPDX-License-Identifier: Apache-2.0
+"""executor "slurm" end to end against a real Slurm cluster (SLURM_CONF, as
+deploy/slurm/start-loopback-cluster.sh starts it; ctest label `slurm`): four
+jobs submitted with ldemctl run as Slurm jobs, one is scancelled from outside
+ldem, the daemon is SIGKILLed while the others run and restarted, and each of
+them finishes in its one Slurm job with a result that can be fetched.
+
+Without a cluster it is skipped (exit code 77), unless LDEM_REQUIRE_SLURM=1
+(CI), which makes a missing cluster a failure."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+from google.protobuf import text_format
+
+import fixture
+
+SKIPPED = 77  # ctest's SKIP_RETURN_CODE for this test
+
+
+def slurm_reachable() -> bool:
+    try:
+        return subprocess.run(["sinfo", "-h"], capture_output=True, timeout=30).returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+
+
+def time_scale() -> float:
+    """Deadlines grow with the machine's load, as the C++ tests' do."""
+    load = os.getloadavg()[0] / max(1, os.cpu_count() or 1)
+    return max(1.0, load) * max(1.0, float(os.environ.get("LDEM_TEST_TIME_SCALE", "1")))
+
+
+class SlurmExecutor(unittest.TestCase):
+    def setUp(self):
+        self.home = tempfile.mkdtemp(prefix="ldem_slurm_")
+        self.shared = os.path.join(self.home, "shared")
+        self.env = fixture.clean_environment(self.home)
+        self.daemon = fixture.Daemon(
+            "--concurrency", "4", "--checkpoint-interval", "0.3", "--max-worker-crashes", "1",
+            "--log-level", "info",
+            config_text=f'executor: "slurm"\nslurm {{ shared_dir: "{self.shared}" '
+                        f'poll_interval_seconds: 0.5 }}\n')
+        self.scenario = os.path.join(self.home, "slow.textproto")
+        with open(self.scenario, "w", encoding="utf-8") as f:
+            f.write(text_format.MessageToString(fixture.slow_scenario(12.0)))
+
+    def tearDown(self):
+        self.daemon.stop()
+        for job in getattr(self, "slurm_ids", []):
+            subprocess.run(["scancel", str(job)], capture_output=True)
+        shutil.rmtree(self.home, ignore_errors=True)
+
+    def ldemctl(self, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+        """ldemctl against the daemon. On a loaded machine a daemon starved of
+        CPU may not answer a connection in time (UNAVAILABLE, exit 4): that is
+        retried for a scaled minute (submits carry request ids, so a retry
+        never makes a second job)."""
+        deadline = time.monotonic() + 60 * time_scale()
+        while True:
+            done = subprocess.run([fixture.LDEMCTL, "--server", self.daemon.address, *args],
+                                  capture_output=True, text=True, env=self.env, timeout=300)
+            unavailable = done.returncode == 4 and "UNAVAILABLE" in done.stdout + done.stderr
+            if not unavailable or time.monotonic() > deadline:
+                break
+            time.sleep(1)
+        if check and done.returncode != 0:
+            self.fail(f"ldemctl {' '.join(args)}: exit {done.returncode}: {done.stdout} "
+                      f"{done.stderr}\nldemd: {self.daemon_status()}\n" + self.daemon.read_log())
+        return done
+
+    def daemon_status(self) -> str:
+        code = self.daemon.process.poll()
+        return "running" if code is None else f"exited with {code}"
+
+    def job(self, job_id: str) -> dict:
+        return json.loads(self.ldemctl("-o", "json", "get", job_id).stdout)
+
+    def wait_for(self, job_id: str, predicate, what: str, seconds: float) -> dict:
+        deadline = time.monotonic() + seconds * time_scale()
+        while True:
+            job = self.job(job_id)
+            if predicate(job):
+                return job
+            if time.monotonic() > deadline:
+                self.fail(f"job {job_id}: not {what} in time: {job}\n" + self.daemon.read_log())
+            time.sleep(0.2)
+
+    def slurm_jobs_named(self, job_id: str) -> list:
+        listed = subprocess.run(["squeue", "-h", "-t", "all", f"--name=ldem-{job_id}", "-o", "%i"],
+                                capture_output=True, text=True, check=True)
+        return listed.stdout.split()
+
+    def test_four_jobs_survive_an_outside_scancel_and_a_daemon_sigkill(self):
+        jobs = [self.ldemctl("submit", self.scenario, "--label", f"member={i}",
+                             "--request-id", f"member-{i}").stdout.strip() for i in range(4)]
+        running = [self.wait_for(j, lambda job: int(job.get("progress", {}).get("step", 0)) > 0,
+                                 "RUNNING with progress", 120) for j in jobs]
+        self.slurm_ids = [int(job["worker"]["slurm_job_id"]) for job in running]
+        self.assertEqual(len(set(self.slurm_ids)), 4, running)
+
+        # An operator cancels one member in Slurm, not through ldem.
+        subprocess.run(["scancel", str(self.slurm_ids[0])], check=True)
+        cancelled = self.wait_for(jobs[0], lambda job: job["state"] != "RUNNING", "ended", 60)
+        self.assertEqual(cancelled["state"], "CANCELLED", cancelled)
+        watched = self.ldemctl("-o", "json", "watch", jobs[0], check=False).stdout
+        self.assertIn(f"scancel of Slurm job {self.slurm_ids[0]}", watched)
+
+        # The daemon dies while the other three run; its successor follows
+        # their Slurm jobs instead of submitting new ones.
+        self.daemon.restart(kill=True)
+        log = self.daemon.read_log()
+        for slurm_id in self.slurm_ids[1:]:
+            self.assertIn(f"re-adopted its worker (Slurm job {slurm_id}, running)", log)
+        for job_id in jobs[1:]:
+            done = self.wait_for(job_id, lambda job: job["state"] not in ("QUEUED", "RUNNING"),
+                                 "ended", 180)
+            self.assertEqual(done["state"], "SUCCEEDED", done)
+            self.assertEqual(int(done.get("attempt", 0)), 1, done)
+            self.assertEqual(len(self.slurm_jobs_named(job_id)), 1, "submitted twice")
+            # ldemctl watch checks the event log's continuity: nothing lost.
+            self.ldemctl("watch", job_id)
+            result = os.path.join(self.home, job_id + ".h5")
+            self.ldemctl("fetch", job_id, result)
+            self.assertGreater(os.path.getsize(result), 0)
+        self.assertEqual(len(self.slurm_jobs_named(jobs[0])), 1, "the cancelled job came back")
+
+
+if __name__ == "__main__":
+    if not slurm_reachable():
+        if os.environ.get("LDEM_REQUIRE_SLURM") == "1":
+            sys.exit("no Slurm cluster answers sinfo (SLURM_CONF="
+                     f"{os.environ.get('SLURM_CONF', '')}): start one with "
+                     "deploy/slurm/start-loopback-cluster.sh")
+        print("skipped: no Slurm cluster answers sinfo (deploy/slurm/start-loopback-cluster.sh)")
+        sys.exit(SKIPPED)
+    unittest.main()

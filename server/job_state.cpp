@@ -145,9 +145,14 @@ Transition worker_ended(const v1::Job& job, const WorkerEnd& end_of_worker, cons
   t.job.clear_worker();
   const auto& outcome = end_of_worker.outcome;
   const std::uint32_t crashes = job.worker_crashes() + 1;
+  // A node failure or preemption signals the worker first: the CANCELLED it
+  // reports then is the executor's stop, not the job's end.
+  const bool stopped_by_executor = !end_of_worker.exit.interrupted_by.empty() && outcome &&
+                                   outcome->state() == v1::Job::CANCELLED;
   if (end_of_worker.daemon_stopping && !job.cancel_requested()) {
     interrupted(t, end_of_worker.policy.max_attempts, "the daemon is shutting down", now);
-  } else if (!end_of_worker.interruption.empty() && !outcome && !job.cancel_requested()) {
+  } else if (!end_of_worker.interruption.empty() && (!outcome || stopped_by_executor) &&
+             !job.cancel_requested()) {
     interrupted(t, end_of_worker.policy.max_attempts, end_of_worker.interruption, now);
   } else if (!end_of_worker.exit.cancelled_outside.empty() && !job.cancel_requested() &&
              (!outcome || outcome->state() == v1::Job::CANCELLED)) {

@@ -58,7 +58,7 @@ class SlurmWorker final : public Worker {
     executor_.follow(slurm_job_id_);
   }
   ~SlurmWorker() override {
-    if (!detached_ && !ended_) executor_.cancel(slurm_job_id_, false);
+    if (!detached_ && !ended_ && !outcome_) executor_.cancel(slurm_job_id_, false);
     executor_.unfollow(slurm_job_id_);
     ::close(spool_fd_);
   }

@@ -130,6 +130,30 @@ class SlurmExecutor(unittest.TestCase):
             self.assertGreater(os.path.getsize(result), 0)
         self.assertEqual(len(self.slurm_jobs_named(jobs[0])), 1, "the cancelled job came back")
 
+    def test_a_node_failure_resumes_the_job_from_its_checkpoint_in_a_new_slurm_job(self):
+        job_id = self.ldemctl("submit", self.scenario, "--request-id", "node-failure").stdout.strip()
+        checkpointed = self.wait_for(job_id, lambda job: int(job.get("checkpoint_step", 0)) > 0,
+                                     "checkpointed", 120)
+        self.slurm_ids = [int(checkpointed["worker"]["slurm_job_id"])]
+        # The node goes down under the running job (Slurm ends it NODE_FAIL)
+        # and comes back.
+        node = ["scontrol", "update", "nodename=localhost"]
+        self.addCleanup(subprocess.run, node + ["state=resume"], capture_output=True)
+        subprocess.run(node + ["state=down", "reason=ldem-node-failure-test"], check=True)
+        requeued = self.wait_for(job_id, lambda job: job["state"] != "RUNNING" or
+                                 int(job["attempt"]) > 1, "re-queued", 60)
+        self.assertIn(requeued["state"], ("QUEUED", "RUNNING"), requeued)
+        subprocess.run(node + ["state=resume"], capture_output=True)
+        done = self.wait_for(job_id, lambda job: job["state"] not in ("QUEUED", "RUNNING"),
+                             "ended", 180)
+        self.assertEqual(done["state"], "SUCCEEDED", done)
+        self.assertEqual(int(done["attempt"]), 2, done)
+        self.assertEqual(int(done.get("worker_crashes", 0)), 0, "a node failure is no crash")
+        self.assertEqual(len(self.slurm_jobs_named(job_id)), 2, "one Slurm job per attempt")
+        events = self.ldemctl("-o", "json", "watch", job_id).stdout
+        self.assertIn("NODE_FAIL", events)
+        self.assertIn("resuming from the checkpoint at step", events.split("NODE_FAIL", 1)[1])
+
 
 if __name__ == "__main__":
     if not slurm_reachable():

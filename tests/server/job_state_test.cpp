@@ -356,6 +356,17 @@ TEST(JobState, AnExecutorsInterruptionReQueuesTheJobWithoutCountingACrash) {
   EXPECT_EQ(t.job.worker_crashes(), 0u);
   EXPECT_NE(t.events.back().state_change().message().find("NODE_FAIL"), std::string::npos)
       << t.events.back().state_change().message();
+  // The node's going down signalled the worker, which reported CANCELLED:
+  // still the executor's interruption, unless ldem asked for the cancel.
+  lost.exit.interrupted_by = lost.interruption;
+  lost.outcome = outcome(v1::Job::CANCELLED);
+  EXPECT_EQ(worker_ended(job_in(v1::Job::RUNNING, 1), lost, at(9)).job.state(), v1::Job::QUEUED);
+  EXPECT_EQ(worker_ended(job_in(v1::Job::RUNNING, 1, true), lost, at(9)).job.state(),
+            v1::Job::CANCELLED);
+  // A result it finished with before the node failed counts.
+  lost.outcome = outcome(v1::Job::SUCCEEDED);
+  lost.result.emplace().set_size_bytes(1234);
+  EXPECT_EQ(worker_ended(job_in(v1::Job::RUNNING, 1), lost, at(9)).job.state(), v1::Job::SUCCEEDED);
 }
 
 TEST(JobState, ProgressAndExpiryChangeTheRecordButNotTheState) {

@@ -94,7 +94,11 @@ void apply_defaults(v1::DaemonConfig& c) {
     limits->set_max_nodes(std::min(kMaxNodes, half_the_memory / kAdmissionBytesPerNode));
   }
   if (limits->max_result_bytes() == 0) {
-    limits->set_max_result_bytes(std::max<std::uint64_t>(free_disk_bytes(c.data_dir()) / 4, 1));
+    // Results go where the workers write them.
+    const std::string& results_dir = c.executor() == "slurm" && !c.slurm().shared_dir().empty()
+                                         ? c.slurm().shared_dir()
+                                         : c.data_dir();
+    limits->set_max_result_bytes(std::max<std::uint64_t>(free_disk_bytes(results_dir) / 4, 1));
   }
   if (limits->max_stored_bytes_per_owner() == 0) limits->set_max_stored_bytes_per_owner(1u << 30);
   if (limits->admission_threads() == 0) limits->set_admission_threads(1);

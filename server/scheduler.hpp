@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Runs queued jobs: a configured number at once, by priority then age, each
-// in its own worker process; turns worker events into job events; restarts
-// interrupted jobs from their checkpoints; applies the retention policy.
+// in its own worker (a local process or a Slurm job: the Executor); turns
+// worker events into job events; restarts interrupted jobs from their
+// checkpoints; applies the retention policy.
 #pragma once
 
 #include <chrono>

@@ -58,15 +58,15 @@ class SlurmExecutor(unittest.TestCase):
 
     def ldemctl(self, *args: str, check: bool = True) -> subprocess.CompletedProcess:
         """ldemctl against the daemon. On a loaded machine a daemon starved of
-        CPU may not answer a connection in time (UNAVAILABLE, exit 4): that is
+        CPU may not answer a connection in time (exit 4, unreachable): that is
         retried for a scaled minute (submits carry request ids, so a retry
         never makes a second job)."""
         deadline = time.monotonic() + 60 * time_scale()
         while True:
             done = subprocess.run([fixture.LDEMCTL, "--server", self.daemon.address, *args],
                                   capture_output=True, text=True, env=self.env, timeout=300)
-            unavailable = done.returncode == 4 and "UNAVAILABLE" in done.stdout + done.stderr
-            if not unavailable or time.monotonic() > deadline:
+            unreachable = done.returncode == 4  # ldemctl's exit code for it
+            if not unreachable or time.monotonic() > deadline:
                 break
             time.sleep(1)
         if check and done.returncode != 0:

@@ -18,13 +18,10 @@
 #include "common/atomic_file.hpp"
 #include "common/json.hpp"
 #include "exit_codes.hpp"
-#include "io/lattice_reader.hpp"
-#include "io/result_reader.hpp"
+#include "io/compare_results.hpp"
 
 namespace ldem::cli {
 namespace {
-
-namespace fs = std::filesystem;
 
 struct CompareOptions {
   std::string baseline;
@@ -209,14 +206,6 @@ CLI::Validator at_least_zero(bool strict) {
       strict ? "POSITIVE" : "NONNEGATIVE");
 }
 
-/// Prefixes a failed status with what was being compared.
-Status comparing(const CompareOptions& o, const Status& status) {
-  return Status(status.code(),
-                "cannot compare " + o.baseline + " (baseline) with " + o.barrier +
-                    " (barrier) along line " + o.line + ": " + status.message(),
-                status.reason(), status.violations());
-}
-
 }  // namespace
 
 void add_compare_command(CLI::App& app, const GlobalOptions& global, int& exit_code) {
@@ -256,54 +245,23 @@ void add_compare_command(CLI::App& app, const GlobalOptions& global, int& exit_c
       print_status(status, global);
       exit_code = exit_code_for(status);
     };
-    Result<LineRecord> baseline = read_line(o.baseline, o.line);
-    if (!baseline.ok()) {
-      return fail(baseline.status());
-    }
-    Result<LineRecord> barrier = read_line(o.barrier, o.line);
-    if (!barrier.ok()) {
-      return fail(barrier.status());
-    }
-    double lambda_min = o.lambda_min;
-    std::string lambda_min_source = "--lambda-min";
-    if (lambda_option->count() == 0) {
-      Result<double> from_file = read_model_attribute(o.baseline, "lambda_min");
-      if (!from_file.ok()) {
-        return fail(from_file.status());
-      }
-      lambda_min = from_file.value();
-      lambda_min_source = "the baseline's /model lambda_min";
-    }
-    // The obstacle is where the two lattices differ; points on or in it are
-    // flagged and left out of the window and the summary.
-    std::vector<PointSite> sites;
-    std::string obstacle_warning;
-    Result<LatticeRecord> baseline_lattice = read_lattice(o.baseline);
-    if (!baseline_lattice.ok()) {
-      return fail(baseline_lattice.status());
-    }
-    Result<LatticeRecord> barrier_lattice = read_lattice(o.barrier);
-    if (!barrier_lattice.ok()) {
-      return fail(barrier_lattice.status());
-    }
-    Result<std::vector<bool>> obstacle =
-        obstacle_cells(baseline_lattice.value(), barrier_lattice.value());
-    if (obstacle.ok()) {
-      std::vector<Vec3> positions;
-      for (const RecordedNode& node : barrier->nodes) positions.push_back(node.position);
-      sites = classify_points(barrier_lattice.value(), obstacle.value(), positions);
-    } else {
-      obstacle_warning =
-          obstacle.status().message() + ", so no point is flagged as on or inside the obstacle";
-    }
-    const NormalisationWindow window =
+    CompareRequest request;
+    request.baseline = o.baseline;
+    request.barrier = o.barrier;
+    request.line = o.line;
+    request.origin_x = o.origin;
+    request.window_half_width = o.window;
+    request.window =
         o.window_kind == "around" ? NormalisationWindow::kAround : NormalisationWindow::kBehind;
-    Result<ReductionTable> table = reduction_ratio(baseline.value(), barrier.value(), o.origin,
-                                                   lambda_min, o.window, window, sites);
-    if (!table.ok()) {
-      return fail(comparing(o, table.status()));
+    std::string lambda_min_source = "the baseline's /model lambda_min";
+    if (lambda_option->count() > 0) {
+      request.lambda_min = o.lambda_min;
+      lambda_min_source = "--lambda-min";
     }
-    if (!obstacle_warning.empty()) table->warnings.push_back(obstacle_warning);
+    Result<ReductionTable> table = compare_results(request);
+    if (!table.ok()) {
+      return fail(table.status());
+    }
     const std::string json = table_json(o, table.value(), lambda_min_source);
     if (!o.csv.empty()) {
       if (Status s = write_file_atomically(o.csv, table_csv(table.value())); !s.ok()) {

@@ -1,5 +1,6 @@
 # The one schema, compiled to C++ into the ldem_proto library.
-set(LDEM_PROTO_FILES ${CMAKE_CURRENT_SOURCE_DIR}/ldem/v1/scenario.proto)
+set(LDEM_PROTO_FILES ${CMAKE_CURRENT_SOURCE_DIR}/ldem/v1/scenario.proto
+                     ${CMAKE_CURRENT_SOURCE_DIR}/ldem/v1/study.proto)
 set(LDEM_PROTO_OUT ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${LDEM_PROTO_OUT})
 set(LDEM_PROTO_SRCS)

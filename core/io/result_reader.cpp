@@ -182,6 +182,50 @@ Result<std::vector<std::string>> record_names(const fs::path& file, std::string_
   return hdf5::members(g->get());
 }
 
+Result<EnergySeries> read_energy(const fs::path& file) {
+  Result<Handle> handle = open(file);
+  if (!handle.ok()) return handle.status();
+  const hid_t f = handle->get();
+  EnergySeries energy;
+  std::vector<hsize_t> dims;
+  LDEM_RETURN_IF_ERROR(read_shaped(f, file, "/energy/time", {kAnyExtent}, dims, energy.time));
+  const hsize_t samples = dims[0];
+  for (const EnergyField& field : kEnergyFields) {
+    if (field.values == &EnergySeries::time) continue;
+    LDEM_RETURN_IF_ERROR(read_shaped(f, file, std::string("/energy/") + field.name, {samples}, dims,
+                                     energy.*field.values));
+  }
+  return energy;
+}
+
+Result<std::vector<Vec3>> read_broken_bar_midpoints(const fs::path& file) {
+  Result<Handle> handle = open(file);
+  if (!handle.ok()) return handle.status();
+  const hid_t f = handle->get();
+  if (!hdf5::exists(f, "/damage")) return std::vector<Vec3>{};
+  std::vector<hsize_t> dims;
+  std::vector<double> broken, midpoints;
+  LDEM_RETURN_IF_ERROR(read_shaped(f, file, "/damage/broken", {kAnyExtent}, dims, broken));
+  LDEM_RETURN_IF_ERROR(
+      read_shaped(f, file, "/damage/midpoint", {broken.size(), 3}, dims, midpoints));
+  std::vector<Vec3> out;
+  for (std::size_t b = 0; b < broken.size(); ++b) {
+    if (broken[b] != 0)
+      out.push_back({midpoints[3 * b], midpoints[3 * b + 1], midpoints[3 * b + 2]});
+  }
+  return out;
+}
+
+Result<std::string> read_scenario_text(const fs::path& file) {
+  Result<Handle> handle = open(file);
+  if (!handle.ok()) return handle.status();
+  Result<std::vector<std::string>> text = hdf5::read_strings(handle->get(), "/scenario/text");
+  if (!text.ok() || text->size() != 1) {
+    return data_loss(file, "dataset /scenario/text is missing or not one string");
+  }
+  return std::move(text.value()[0]);
+}
+
 Result<double> read_model_attribute(const fs::path& file, std::string_view name) {
   Result<Handle> handle = open(file);
   if (!handle.ok()) return handle.status();

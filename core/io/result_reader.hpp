@@ -36,6 +36,19 @@ Result<ProbeRecord> read_probe(const std::filesystem::path& file, std::string_vi
 Result<std::vector<std::string>> record_names(const std::filesystem::path& file,
                                               std::string_view group);
 
+/// Reads /energy whole: every series of the energy balance (docs/results.md).
+/// Errors as read_line's (a missing /energy or series is kDataLoss).
+Result<EnergySeries> read_energy(const std::filesystem::path& file);
+
+/// The midpoints (m) of the bars /damage marks broken, in the file's bar
+/// order; empty when the file has no /damage (no material with damage).
+/// Errors as read_line's.
+Result<std::vector<Vec3>> read_broken_bar_midpoints(const std::filesystem::path& file);
+
+/// /scenario/text: the scenario the run computed, in canonical text format.
+/// Errors as read_line's (a missing dataset is kDataLoss).
+Result<std::string> read_scenario_text(const std::filesystem::path& file);
+
 /// Reads one scalar numeric attribute of /model (e.g. "lambda_min", "dt"),
 /// converted to double.
 /// kNotFound when the file or the attribute does not exist, kDataLoss when the

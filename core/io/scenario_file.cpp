@@ -54,10 +54,11 @@ std::string with_text_field_hint(const std::string& error) {
   return message == nullptr ? error : error + unknown_field_hint(*message, m[2].str());
 }
 
-// The message at a JSON error's path ("regions[0].box"), by proto or JSON
-// field names; nullptr when the path does not lead to one.
-const google::protobuf::Descriptor* message_at(std::string_view path) {
-  const google::protobuf::Descriptor* message = v1::Scenario::descriptor();
+// The message at a JSON error's path ("regions[0].box") from `root`, by proto
+// or JSON field names; nullptr when the path does not lead to one.
+const google::protobuf::Descriptor* message_at(const google::protobuf::Descriptor* root,
+                                               std::string_view path) {
+  const google::protobuf::Descriptor* message = root;
   std::size_t begin = 0;
   while (message != nullptr && begin < path.size()) {
     std::size_t end = path.find('.', begin);
@@ -74,11 +75,12 @@ const google::protobuf::Descriptor* message_at(std::string_view path) {
 
 // The JSON parser's unknown-field error ("(regions[0]) name: Cannot find
 // field.") with a hint appended; any other error unchanged.
-std::string with_json_field_hint(const std::string& error) {
+std::string with_json_field_hint(const google::protobuf::Descriptor* root,
+                                 const std::string& error) {
   static const std::regex unknown(R"re(^(?:\(([^)]*)\) )?([^ :]+): Cannot find field\.)re");
   std::smatch m;
   if (!std::regex_search(error, m, unknown)) return error;
-  const google::protobuf::Descriptor* message = message_at(m[1].str());
+  const google::protobuf::Descriptor* message = message_at(root, m[1].str());
   return message == nullptr ? error : error + unknown_field_hint(*message, m[2].str());
 }
 
@@ -111,21 +113,21 @@ Status parse_error(std::vector<FieldViolation> violations) {
           std::move(violations)};
 }
 
-Result<v1::Scenario> parse_text(std::string_view text, std::string_view source_name) {
-  v1::Scenario scenario;
+Status parse_text(std::string_view text, std::string_view source_name,
+                  google::protobuf::Message& into) {
   CollectingErrorCollector errors(source_name);
   google::protobuf::TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
   parser.AllowUnknownField(false);
   parser.AllowUnknownExtension(false);
-  const bool ok = parser.ParseFromString(std::string(text), &scenario);
+  const bool ok = parser.ParseFromString(std::string(text), &into);
   if (!ok || !errors.violations().empty()) {
     if (errors.violations().empty()) {
-      errors.violations().push_back({std::string(source_name), "could not parse the scenario"});
+      errors.violations().push_back({std::string(source_name), "could not parse the file"});
     }
     return parse_error(std::move(errors.violations()));
   }
-  return scenario;
+  return {};
 }
 
 // Protobuf's JSON parser gives no position, only the text around the error
@@ -155,23 +157,23 @@ std::optional<std::pair<std::size_t, std::size_t>> json_error_position(std::stri
   return std::make_pair(line, newline == std::string_view::npos ? offset + 1 : offset - newline);
 }
 
-Result<v1::Scenario> parse_json(std::string_view text, std::string_view source_name) {
-  v1::Scenario scenario;
+Status parse_json(std::string_view text, std::string_view source_name,
+                  google::protobuf::Message& into) {
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;
   const auto status = google::protobuf::util::JsonStringToMessage(
-      google::protobuf::StringPiece(text.data(), text.size()), &scenario, options);
+      google::protobuf::StringPiece(text.data(), text.size()), &into, options);
   if (!status.ok()) {
     std::string what(status.message().data(), status.message().size());
     while (!what.empty() && std::isspace(static_cast<unsigned char>(what.back()))) {
       what.pop_back();
     }
     if (what.empty()) {
-      what = "could not parse the scenario";
+      what = "could not parse the file";
     }
     const auto position = json_error_position(text, what);
     // The parser's context lines are of no use once the place is known or lost.
-    what = with_json_field_hint(what.substr(0, what.find('\n')));
+    what = with_json_field_hint(into.GetDescriptor(), what.substr(0, what.find('\n')));
     if (position) {
       const std::string line = std::to_string(position->first);
       const std::string column = std::to_string(position->second);
@@ -182,7 +184,7 @@ Result<v1::Scenario> parse_json(std::string_view text, std::string_view source_n
     }
     return parse_error({{std::string(source_name), std::move(what)}});
   }
-  return scenario;
+  return {};
 }
 
 std::string lower(std::string s) {
@@ -193,15 +195,22 @@ std::string lower(std::string s) {
 
 }  // namespace
 
-Result<v1::Scenario> parse_scenario(std::string_view text, ScenarioFormat format,
-                                    std::string_view source_name) {
+Status parse_message(std::string_view text, ScenarioFormat format, std::string_view source_name,
+                     google::protobuf::Message& into) {
   switch (format) {
     case ScenarioFormat::TextProto:
-      return parse_text(text, source_name);
+      return parse_text(text, source_name, into);
     case ScenarioFormat::Json:
-      return parse_json(text, source_name);
+      return parse_json(text, source_name, into);
   }
   return Status(StatusCode::kInternal, "unknown scenario format");
+}
+
+Result<v1::Scenario> parse_scenario(std::string_view text, ScenarioFormat format,
+                                    std::string_view source_name) {
+  v1::Scenario scenario;
+  LDEM_RETURN_IF_ERROR(parse_message(text, format, source_name, scenario));
+  return scenario;
 }
 
 Result<ScenarioFormat> scenario_format_for(const std::filesystem::path& path) {
@@ -219,11 +228,7 @@ Result<ScenarioFormat> scenario_format_for(const std::filesystem::path& path) {
                 "UNKNOWN_SCENARIO_FORMAT");
 }
 
-Result<v1::Scenario> load_scenario(const std::filesystem::path& path) {
-  Result<ScenarioFormat> format = scenario_format_for(path);
-  if (!format.ok()) {
-    return format.status();
-  }
+Result<std::string> read_input_file(const std::filesystem::path& path) {
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
   if (st.type() == std::filesystem::file_type::not_found) {
@@ -256,7 +261,17 @@ Result<v1::Scenario> load_scenario(const std::filesystem::path& path) {
                   path.string() + ": longer than " + std::to_string(kMaxScenarioFileBytes >> 20) +
                       " MiB; a scenario is a few KiB (is this the right file?)");
   }
-  Result<v1::Scenario> scenario = parse_scenario(text, format.value(), path.string());
+  return text;
+}
+
+Result<v1::Scenario> load_scenario(const std::filesystem::path& path) {
+  Result<ScenarioFormat> format = scenario_format_for(path);
+  if (!format.ok()) {
+    return format.status();
+  }
+  Result<std::string> text = read_input_file(path);
+  if (!text.ok()) return text.status();
+  Result<v1::Scenario> scenario = parse_scenario(text.value(), format.value(), path.string());
   if (!scenario.ok()) return scenario;
   LDEM_RETURN_IF_ERROR(resolve_stations_file(scenario.value(), path.parent_path()));
   return scenario;

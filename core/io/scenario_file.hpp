@@ -30,6 +30,11 @@ enum class ScenarioFormat { TextProto, Json };
 Result<v1::Scenario> parse_scenario(std::string_view text, ScenarioFormat format,
                                     std::string_view source_name);
 
+/// The same for any message (a study): parse_scenario's syntax and schema
+/// checks and errors, into `into`.
+Status parse_message(std::string_view text, ScenarioFormat format, std::string_view source_name,
+                     google::protobuf::Message& into);
+
 /// The format a file name's extension selects: .textproto, .txtpb, .pbtxt and
 /// .txt are text format, .json is JSON (case-insensitive); anything else is
 /// kInvalidArgument naming the extension.
@@ -43,6 +48,11 @@ Result<ScenarioFormat> scenario_format_for(const std::filesystem::path& path);
 /// receivers of `outputs.stations_file` are added to its probes
 /// (io/stations_file.hpp), so the scenario returned has none.
 Result<v1::Scenario> load_scenario(const std::filesystem::path& path);
+
+/// A scenario or study file's bytes, with load_scenario's errors for a
+/// missing, unreadable or oversized file (no more than kMaxScenarioFileBytes
+/// + one chunk is read).
+Result<std::string> read_input_file(const std::filesystem::path& path);
 
 /// The largest scenario file read: the daemon's default request limit.
 inline constexpr std::size_t kMaxScenarioFileBytes = std::size_t{16} << 20;

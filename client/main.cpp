@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
   add_validate_command(app, global, exit_code);
   add_run_command(app, global, exit_code);
   add_compare_command(app, global, exit_code);
+  add_study_command(app, global, exit_code);
   add_export_command(app, global, exit_code);
   add_info_command(app, global, exit_code);
   add_config_command(app, global, exit_code);

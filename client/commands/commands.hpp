@@ -33,5 +33,7 @@ void add_fetch_command(CLI::App& app, const GlobalOptions& global, int& exit_cod
 void add_config_command(CLI::App& app, const GlobalOptions& global, int& exit_code);
 /// `ldemctl completion bash`: the completion script, generated from `app` itself.
 void add_completion_command(CLI::App& app, const GlobalOptions& global, int& exit_code);
+/// `ldemctl study plan|run` (commands/study.hpp).
+void add_study_command(CLI::App& app, const GlobalOptions& global, int& exit_code);
 
 }  // namespace ldem::cli

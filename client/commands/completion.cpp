@@ -61,6 +61,17 @@ std::string value_cases(const CLI::App& app, const std::string& command) {
 }
 
 std::string positional_action(const CLI::App& command) {
+  // A command of commands (`study plan|run`): its commands right after it,
+  // then the file they take.
+  const std::vector<const CLI::App*> subcommands =
+      command.get_subcommands([](const CLI::App*) { return true; });
+  if (!subcommands.empty()) {
+    std::set<std::string> names;
+    for (const CLI::App* sub : subcommands) names.insert(sub->get_name());
+    return "if [[ $prev == " + command.get_name() + " ]]; then COMPREPLY=($(compgen -W \"" +
+           join(names) + "\" -- \"$cur\")); else _ldemctl_files " +
+           "'@(textproto|txtpb|pbtxt|txt|json)'; fi";
+  }
   for (const CLI::Option* o : command.get_options()) {
     if (!o->get_positional() || !o->get_lnames().empty() || !o->get_snames().empty()) continue;
     const std::string name = o->get_name();

@@ -71,4 +71,11 @@ TEST_F(Completion, CompletesScenarioAndResultFiles) {
   EXPECT_TRUE(complete("ldemctl run sim.textproto --out n").count("notes.md"));
 }
 
+TEST_F(Completion, CompletesTheStudyCommandsThenTheStudyFile) {
+  write("study.textproto", "");
+  write("sim.h5", "");
+  EXPECT_EQ(complete("ldemctl study ''"), (std::set<std::string>{"plan", "run"}));
+  EXPECT_EQ(complete("ldemctl study plan s"), std::set<std::string>{"study.textproto"});
+}
+
 }  // namespace

@@ -24,11 +24,13 @@ Result<double> peak_displacement(const v1::PeakDisplacement& peak,
   if (!line.ok()) return line.status();
   const std::size_t points = line->point_count();
   double largest = 0;
+  bool selected = false;
   for (std::size_t p = 0; p < points; ++p) {
     const double x = line->nodes[p].position.x;
     if ((peak.has_x_min() && x < peak.x_min()) || (peak.has_x_max() && x > peak.x_max())) {
       continue;
     }
+    selected = true;
     for (std::size_t s = 0; s < line->sample_count(); ++s) {
       const std::array<double, 3>& u = line->displacement[s * points + p];
       double value = 0;
@@ -49,7 +51,7 @@ Result<double> peak_displacement(const v1::PeakDisplacement& peak,
       largest = std::max(largest, value);
     }
   }
-  return largest;
+  return selected ? largest : kUndefined;
 }
 
 Result<double> arrival_time(const v1::ArrivalTime& arrival, const Model& member,
@@ -104,8 +106,9 @@ Result<double> broken_bars(const v1::Box& box, const std::filesystem::path& resu
   return static_cast<double>(std::count_if(midpoints->begin(), midpoints->end(), inside));
 }
 
-/// r_uz at the row nearest `position` (x'/lambda_min); NaN when it has none
-/// or lies on the obstacle.
+/// r_uz at the row nearest `position` (x'/lambda_min); NaN when it has none,
+/// lies on the obstacle, or is farther than half a point spacing from it (a
+/// position beyond the line).
 double ratio_at(const ReductionTable& table, double position) {
   const ReductionRow* nearest = nullptr;
   for (const ReductionRow& row : table.rows) {
@@ -115,6 +118,13 @@ double ratio_at(const ReductionTable& table, double position) {
     }
   }
   if (nearest == nullptr || nearest->site != PointSite::kClear || !nearest->r_uz) return kUndefined;
+  if (table.rows.size() >= 2) {
+    const double spacing =
+        std::abs(table.rows[1].x_prime_over_lambda_min - table.rows[0].x_prime_over_lambda_min);
+    if (std::abs(nearest->x_prime_over_lambda_min - position) > 0.5 * spacing * (1 + 1e-9)) {
+      return kUndefined;
+    }
+  }
   return *nearest->r_uz;
 }
 

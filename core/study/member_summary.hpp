@@ -17,7 +17,8 @@ namespace ldem {
 /// order, for the member whose validated model is `member` and whose result
 /// file is `result`; `reference` is the reference's result file of the same
 /// realisation (needed only by reduction ratios). A value that is undefined
-/// (no pick, no ratio at that point, a position beyond the line) is NaN.
+/// (no pick, no ratio at that point, a position farther than half a point
+/// spacing from the line's points, no point in a peak's x range) is NaN.
 ///
 /// Peak displacement: max over samples and the selected points of |u| or
 /// |u_c|. Reduction ratio: compare_results() (the code of `ldemctl

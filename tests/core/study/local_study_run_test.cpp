@@ -91,6 +91,22 @@ TEST_F(LocalStudyRun, WritesTheStudyResultWithARatioOfOneForTheMemberEqualToTheR
             "member,realisation,amplitude,E,peak_uz,r_uz_at_0.5,r_uz_at_0.8,work,arrival_A,broken");
 }
 
+TEST_F(LocalStudyRun, SummariesBeyondTheLineAreUndefined) {
+  study_.mutable_summaries(0)->mutable_peak_displacement()->set_x_min(100);  // no point there
+  study_.mutable_summaries(1)->mutable_reduction_ratio()->set_x_prime_over_lambda_min(1, 5.0);
+  Result<CheckedStudy> checked = check_study(study_);
+  ASSERT_TRUE(checked.ok()) << checked.status().to_string();
+  CountingObserver observer;
+  Result<LocalStudyOutcome> outcome =
+      run_study_locally(study_, checked.value(), {dir_, 1}, observer);
+  ASSERT_TRUE(outcome.ok()) << outcome.status().to_string();
+  const StudyAggregate& a = outcome->aggregate;
+  ASSERT_EQ(a.quantities[2].name, "r_uz_at_5");
+  EXPECT_TRUE(std::isnan(a.values[0][0]));
+  EXPECT_EQ(a.values[1][0], 1.0);
+  EXPECT_TRUE(std::isnan(a.values[2][0]));  // the line ends at x'/lambda_min = 0.89
+}
+
 TEST_F(LocalStudyRun, ARerunReusesCompleteResultsAndRerunsAnyOther) {
   CountingObserver first;
   ASSERT_TRUE(run_study_locally(study_, checked_, {dir_, 1}, first).ok());

@@ -14,8 +14,8 @@ namespace ldem::cli {
 namespace {
 
 /// The rate the core-hour estimate assumes unless told: bar updates per
-/// second on one core, below what the kernel does on this machine class
-/// (SPEC 6), so that the estimate errs large.
+/// second on one core of a quiet machine, an assumption (docs/studies.md
+/// gives what runs with damage and a loaded machine reach instead).
 constexpr double kDefaultPlanningRate = 1e8;
 
 struct PlanOptions {

@@ -62,8 +62,7 @@ TEST_F(StudyCommand, PlanAsJsonListsEveryMember) {
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_EQ(o.output.find("{\"ok\": true, \"name\": \"small_study\", \"members\": 4"), 0u)
       << o.output;
-  EXPECT_NE(o.output.find("\"values\": {\"amplitude\": 0.004, \"E\": 5e+08}"),
-            std::string::npos)
+  EXPECT_NE(o.output.find("\"values\": {\"amplitude\": 0.004, \"E\": 5e+08}"), std::string::npos)
       << o.output;
   EXPECT_NE(o.output.find("\"core_hours_estimate\": "), std::string::npos);
 }
